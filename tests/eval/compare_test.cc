@@ -30,7 +30,7 @@ const VariableError& Var(const PoseComparison& c, const std::string& name) {
   throw;
 }
 
-TEST_CASE("VariableDifference wraps angles into [-180, 180) and leaves positions alone") {
+TEST_CASE("VariableDifference wraps angle differences into -180..180 and leaves positions alone") {
   CHECK(VariableDifference("root_twist", 1.0, 359.0) == Approx(2.0));
   CHECK(VariableDifference("root_twist", 359.0, 1.0) == Approx(-2.0));
   CHECK(VariableDifference("l_hip_flexion", 10.0, -350.0) == Approx(0.0).margin(1e-12));
