@@ -62,15 +62,12 @@ inline float Smooth(float e0, float e1, float x) {
   return t * t * (3.0f - 2.0f * t);
 }
 
-inline glm::vec3 Shade(const ShadeRecord& sh, const ViewRecord& vw, std::span<const LightRecord> lights,
-                       float ambient, float u, float v, float s) {
-  const glm::vec3 w0(vw.w0[0], vw.w0[1], vw.w0[2]), w1(vw.w1[0], vw.w1[1], vw.w1[2]),
-      w2(vw.w2[0], vw.w2[1], vw.w2[2]), centre(vw.centre[0], vw.centre[1], vw.centre[2]);
-  const glm::vec3 ray = w0 * u + w1 * v + w2;
-  const glm::vec3 x = centre + s * ray;
-  glm::vec3 n(sh.n00 * x.x + sh.n01 * x.y + sh.n02 * x.z + sh.m0,
-              sh.n01 * x.x + sh.n11 * x.y + sh.n12 * x.z + sh.m1,
-              sh.n02 * x.x + sh.n12 * x.y + sh.n22 * x.z + sh.m2);
+// The engine's lighting formula: albedo * (ambient + sum over lights of
+// intensity * max(0, n.l) * spot factor), clamped to [0, 1]. x: the world
+// point (m); n: the outward normal there, any length > 0. Shared with the
+// synthetic-truth renderer (synth/target_render.h), so both shade alike.
+inline glm::vec3 ShadeAt(glm::vec3 albedo, glm::vec3 x, glm::vec3 n, std::span<const LightRecord> lights,
+                         float ambient) {
   n = n / std::sqrt(glm::dot(n, n));
   float light = ambient;
   for (const LightRecord& L : lights) {
@@ -85,7 +82,20 @@ inline glm::vec3 Shade(const ShadeRecord& sh, const ViewRecord& vw, std::span<co
         L.params[2] != 0.0f ? (L.params[1] > L.direction[3] ? smooth_spot : hard_spot) : 1.0f;
     light += L.params[0] * ndl * spot;
   }
-  return glm::clamp(glm::vec3(sh.r, sh.g, sh.b) * light, 0.0f, 1.0f);
+  return glm::clamp(albedo * light, 0.0f, 1.0f);
+}
+
+// Shading of ellipsoid `sh` at camera depth s (m) on the ray of pixel (u, v).
+inline glm::vec3 Shade(const ShadeRecord& sh, const ViewRecord& vw, std::span<const LightRecord> lights,
+                       float ambient, float u, float v, float s) {
+  const glm::vec3 w0(vw.w0[0], vw.w0[1], vw.w0[2]), w1(vw.w1[0], vw.w1[1], vw.w1[2]),
+      w2(vw.w2[0], vw.w2[1], vw.w2[2]), centre(vw.centre[0], vw.centre[1], vw.centre[2]);
+  const glm::vec3 ray = w0 * u + w1 * v + w2;
+  const glm::vec3 x = centre + s * ray;
+  const glm::vec3 n(sh.n00 * x.x + sh.n01 * x.y + sh.n02 * x.z + sh.m0,
+                    sh.n01 * x.x + sh.n11 * x.y + sh.n12 * x.z + sh.m1,
+                    sh.n02 * x.x + sh.n12 * x.y + sh.n22 * x.z + sh.m2);
+  return ShadeAt(glm::vec3(sh.r, sh.g, sh.b), x, n, lights, ambient);
 }
 
 inline glm::vec3 NormalisedColour(glm::vec3 c) {

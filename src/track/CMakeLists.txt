@@ -6,6 +6,7 @@ add_library(ellitrack_track STATIC
   optimiser.cc
   prediction.cc
   frame_tracker.cc
+  lighting_toml.cc
   session.cc
   session_inputs.cc
   run.cc

@@ -6,6 +6,7 @@
 
 #include "body/model_io.h"
 #include "core/error.h"
+#include "track/lighting_toml.h"
 #include "track/toml_fields.h"
 
 namespace ellitrack::track {
@@ -20,40 +21,6 @@ std::string Resolve(const std::string& dir, const std::string& p) {
   return (fs::path(dir) / p).lexically_normal().string();
 }
 
-const toml::table& SubTable(const Fields& top, const std::string& key, const toml::table& empty) {
-  const toml::node* n = top.table().get(key);
-  if (!n) return empty;
-  if (!n->is_table()) top.Fail(key, "expected a table ([" + key + "])");
-  return *n->as_table();
-}
-
-std::optional<int> Integer(const Fields& f, const std::string& key) {
-  const std::optional<double> v = f.Number(key);
-  if (!v) return std::nullopt;
-  if (*v != static_cast<int>(*v)) f.Fail(key, "expected an integer");
-  return static_cast<int>(*v);
-}
-
-glm::dvec3 Vec3(const Fields& f, const std::string& key, glm::dvec3 fallback) {
-  const toml::node* n = f.table().get(key);
-  if (!n) return fallback;
-  const toml::array* a = n->as_array();
-  if (!a || a->size() != 3) f.Fail(key, "expected an array of 3 numbers");
-  glm::dvec3 out;
-  for (std::size_t i = 0; i < 3; ++i) {
-    const std::optional<double> v = a->get(i)->value<double>();
-    if (!v || !a->get(i)->is_number()) f.Fail(key, "expected an array of 3 numbers");
-    out[static_cast<int>(i)] = *v;
-  }
-  return out;
-}
-
-double NonNegative(const Fields& f, const std::string& key, double fallback) {
-  const double v = f.Number(key).value_or(fallback);
-  if (!(v >= 0)) f.Fail(key, "must be >= 0");
-  return v;
-}
-
 void ParseCameras(const Fields& top, Session& s) {
   const toml::array* cams = top.Tables("camera");
   if (!cams) top.Fail("camera", "at least one [[camera]] with its input is required");
@@ -65,7 +32,7 @@ void ParseCameras(const Fields& top, Session& s) {
     const auto input = f.String("input");
     if (!input || input->empty()) f.Fail("input", "required: image directory, printf pattern or video");
     c.input = Resolve(s.dir, *input);
-    c.first_index = Integer(f, "first_index").value_or(0);
+    c.first_index = f.Integer("first_index").value_or(0);
     if (c.first_index < 0) f.Fail("first_index", "must be >= 0");
     c.background = Resolve(s.dir, f.String("background").value_or(""));
     c.digitised = Resolve(s.dir, f.String("digitised").value_or(""));
@@ -76,7 +43,7 @@ void ParseCameras(const Fields& top, Session& s) {
 void ParseInitial(const Fields& f, Session& s) {
   f.CheckKeys({"pose", "frame"});
   s.initial.pose_csv = Resolve(s.dir, f.String("pose").value_or(""));
-  s.initial.frame = Integer(f, "frame");
+  s.initial.frame = f.Integer("frame");
   if (s.initial.frame && s.initial.pose_csv.empty()) f.Fail("frame", "needs initial.pose");
   if (s.initial.pose_csv.empty()) {
     int views = 0;
@@ -87,34 +54,11 @@ void ParseInitial(const Fields& f, Session& s) {
   }
 }
 
-void ParseLighting(const Fields& f, Session& s) {
-  f.CheckKeys({"ambient", "light"});
-  s.lighting.ambient = NonNegative(f, "ambient", s.lighting.ambient);
-  const toml::array* lights = f.Tables("light");
-  if (!lights) return;
-  s.default_lights = false;
-  for (std::size_t i = 0; i < lights->size(); ++i) {
-    const Fields l(*lights->get(i)->as_table(), s.file, f.Key("light[" + std::to_string(i) + "]"));
-    l.CheckKeys({"position", "direction", "cone_half_angle", "penumbra", "intensity"});
-    engine::Light light;
-    if (!l.table().get("position")) l.Fail("position", "required: [x, y, z] in metres");
-    light.position_world = Vec3(l, "position", {});
-    light.direction_world = Vec3(l, "direction", light.direction_world);
-    if (glm::length(light.direction_world) == 0) l.Fail("direction", "must not be zero");
-    light.direction_world = glm::normalize(light.direction_world);
-    light.cone_half_angle_deg = l.Positive("cone_half_angle", light.cone_half_angle_deg);
-    if (light.cone_half_angle_deg > 180) l.Fail("cone_half_angle", "must be in (0, 180] degrees");
-    light.penumbra_deg = NonNegative(l, "penumbra", light.penumbra_deg);
-    light.intensity = NonNegative(l, "intensity", light.intensity);
-    s.lighting.lights.push_back(light);
-  }
-}
-
 void ParseScore(const Fields& f, Session& s) {
   f.CheckKeys({"rgb", "norm", "background", "uncovered_cost"});
-  s.score.weights.rgb = NonNegative(f, "rgb", s.score.weights.rgb);
-  s.score.weights.norm = NonNegative(f, "norm", s.score.weights.norm);
-  s.score.uncovered_cost = NonNegative(f, "uncovered_cost", s.score.uncovered_cost);
+  s.score.weights.rgb = f.NonNegative("rgb", s.score.weights.rgb);
+  s.score.weights.norm = f.NonNegative("norm", s.score.weights.norm);
+  s.score.uncovered_cost = f.NonNegative("uncovered_cost", s.score.uncovered_cost);
   s.background = f.Bool("background");
   bool all = true;
   for (const SessionCamera& c : s.cameras) all = all && !c.background.empty();
@@ -124,8 +68,8 @@ void ParseScore(const Fields& f, Session& s) {
 
 void ParsePrediction(const Fields& f, Session& s) {
   f.CheckKeys({"max_change_m", "max_change_deg"});
-  s.prediction.max_change_m = NonNegative(f, "max_change_m", s.prediction.max_change_m);
-  s.prediction.max_change_deg = NonNegative(f, "max_change_deg", s.prediction.max_change_deg);
+  s.prediction.max_change_m = f.NonNegative("max_change_m", s.prediction.max_change_m);
+  s.prediction.max_change_deg = f.NonNegative("max_change_deg", s.prediction.max_change_deg);
 }
 
 void ParseOutput(const Fields& f, Session& s) {
@@ -186,13 +130,13 @@ Session ParseSession(const std::string& toml_text, const std::string& path, cons
   }
   ParseCameras(top, s);
   const toml::table empty;
-  ParseInitial(Fields(SubTable(top, "initial", empty), path, "initial"), s);
-  ParseLighting(Fields(SubTable(top, "lighting", empty), path, "lighting"), s);
-  ParseScore(Fields(SubTable(top, "score", empty), path, "score"), s);
-  ParsePrediction(Fields(SubTable(top, "prediction", empty), path, "prediction"), s);
-  ParseOutput(Fields(SubTable(top, "output", empty), path, "output"), s);
+  ParseInitial(Fields(top.SubTable("initial", empty), path, "initial"), s);
+  s.default_lights = !ParseLighting(Fields(top.SubTable("lighting", empty), path, "lighting"), s.lighting);
+  ParseScore(Fields(top.SubTable("score", empty), path, "score"), s);
+  ParsePrediction(Fields(top.SubTable("prediction", empty), path, "prediction"), s);
+  ParseOutput(Fields(top.SubTable("output", empty), path, "output"), s);
   LoadBodyModel(top, default_model, s);
-  s.schedule = ParseSchedule(SubTable(top, "track", empty), s.model, path, "track");
+  s.schedule = ParseSchedule(top.SubTable("track", empty), s.model, path, "track");
   s.schedule_text = FormatSchedule(s.schedule, s.model);
   return s;
 }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <glm/glm.hpp>
 #include <toml++/toml.h>
 
 #include "core/error.h"
@@ -69,6 +70,37 @@ class Fields {
     const double v = Number(key).value_or(fallback);
     if (!(v > 0)) Fail(key, "must be > 0");
     return v;
+  }
+  double NonNegative(const std::string& key, double fallback) const {
+    const double v = Number(key).value_or(fallback);
+    if (!(v >= 0)) Fail(key, "must be >= 0");
+    return v;
+  }
+  std::optional<int> Integer(const std::string& key) const {
+    const std::optional<double> v = Number(key);
+    if (!v) return std::nullopt;
+    if (*v != static_cast<int>(*v)) Fail(key, "expected an integer");
+    return static_cast<int>(*v);
+  }
+  glm::dvec3 Vec3(const std::string& key, glm::dvec3 fallback) const {
+    const toml::node* n = t_.get(key);
+    if (!n) return fallback;
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != 3) Fail(key, "expected an array of 3 numbers");
+    glm::dvec3 out;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const std::optional<double> v = a->get(i)->value<double>();
+      if (!v || !a->get(i)->is_number()) Fail(key, "expected an array of 3 numbers");
+      out[static_cast<int>(i)] = *v;
+    }
+    return out;
+  }
+  // The sub-table `key` ([key]), or `empty` when absent.
+  const toml::table& SubTable(const std::string& key, const toml::table& empty) const {
+    const toml::node* n = t_.get(key);
+    if (!n) return empty;
+    if (!n->is_table()) Fail(key, "expected a table ([" + key + "])");
+    return *n->as_table();
   }
   const std::string& file() const { return file_; }
   const toml::table& table() const { return t_; }
