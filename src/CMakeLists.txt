@@ -1,6 +1,6 @@
 # Layered modules; each is a static library named ellitrack_<module>.
-#   core -> io -> camera -> body -> engine -> track -> app
-foreach(module core io camera body engine track app)
+#   core -> io -> camera -> body -> engine -> track -> synth -> app
+foreach(module core io camera body engine track synth app)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")
     add_subdirectory(${module})
   endif()

@@ -19,7 +19,7 @@ endfunction()
 add_library(ellitrack_test_main STATIC test_main.cc)
 target_link_libraries(ellitrack_test_main PUBLIC Catch2::Catch2)
 
-foreach(module core io camera body engine track app)
+foreach(module core io camera body engine track synth app)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")
     add_subdirectory(${module})
   endif()

@@ -13,6 +13,7 @@ void AddBenchCommand(CLI::App& app);
 void AddModelCommand(CLI::App& app);
 void AddTrackCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
+void AddSynthCommand(CLI::App& app);
 
 // The installed default body model: $ELLITRACK_ASSET_DIR (else the build's
 // assets folder) + "/models/adult.toml".

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   ellitrack::app::AddModelCommand(app);
   ellitrack::app::AddTrackCommand(app);
   ellitrack::app::AddRenderCommand(app);
+  ellitrack::app::AddSynthCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

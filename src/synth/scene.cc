@@ -1,0 +1,157 @@
+#include "synth/scene.h"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "core/error.h"
+#include "engine/synthetic_scene.h"
+#include "track/lighting_toml.h"
+#include "track/toml_fields.h"
+
+namespace ellitrack::synth {
+
+namespace {
+
+using track::Fields;
+
+int Pixels(const Fields& f, const std::string& key) {
+  const std::optional<int> v = f.Integer(key);
+  if (!v) f.Fail(key, "required: image size in pixels");
+  if (*v < 1 || *v > 16384) f.Fail(key, "must be in 1..16384 pixels");
+  return *v;
+}
+
+bool ValidName(const std::string& name) {
+  if (name.empty()) return false;
+  for (char c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) return false;
+  return true;
+}
+
+SceneCamera ParseCamera(const Fields& f) {
+  f.CheckKeys({"name", "position", "look_at", "width", "height", "hfov", "focal"});
+  SceneCamera c;
+  c.name = f.String("name").value_or("");
+  if (!ValidName(c.name)) f.Fail("name", "required: letters, digits, '_' or '-' (it names a folder)");
+  if (!f.table().get("position")) f.Fail("position", "required: [x, y, z] in metres");
+  if (!f.table().get("look_at")) f.Fail("look_at", "required: [x, y, z] in metres");
+  c.position = f.Vec3("position", {});
+  c.look_at = f.Vec3("look_at", {});
+  if (!(glm::length(c.look_at - c.position) > 1e-9)) f.Fail("look_at", "must differ from position");
+  c.width = Pixels(f, "width");
+  c.height = Pixels(f, "height");
+  const std::optional<double> hfov = f.Number("hfov"), focal = f.Number("focal");
+  if (hfov.has_value() == focal.has_value()) f.Fail("hfov", "give exactly one of hfov (degrees) and focal (pixels)");
+  if (hfov) {
+    if (!(*hfov > 0 && *hfov < 180)) f.Fail("hfov", "must be in (0, 180) degrees");
+    c.focal_px = 0.5 * c.width / std::tan(*hfov * M_PI / 360.0);
+  } else {
+    if (!(*focal > 0)) f.Fail("focal", "must be > 0 pixels");
+    c.focal_px = *focal;
+  }
+  return c;
+}
+
+Background ParseBackground(const Fields& f) {
+  f.CheckKeys({"level", "texture", "texture_px", "seed"});
+  Background b;
+  b.level = f.NonNegative("level", b.level);
+  if (b.level > 1) f.Fail("level", "must be in [0, 1]");
+  b.texture = f.NonNegative("texture", b.texture);
+  if (b.texture > 1) f.Fail("texture", "must be in [0, 1]");
+  b.texture_px = f.Positive("texture_px", b.texture_px);
+  const std::optional<int> seed = f.Integer("seed");
+  if (seed && *seed < 0) f.Fail("seed", "must be >= 0");
+  b.seed = static_cast<std::uint32_t>(seed.value_or(static_cast<int>(b.seed)));
+  return b;
+}
+
+}  // namespace
+
+Scene ParseScene(const std::string& toml_text, const std::string& path) {
+  toml::table doc;
+  try {
+    doc = toml::parse(toml_text, path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(path, "line " + std::to_string(e.source().begin.line), std::string(e.description()));
+  }
+  Scene s;
+  s.file = path;
+  const Fields top(doc, path, "");
+  top.CheckKeys({"camera", "lighting", "background"});
+  const toml::array* cams = top.Tables("camera");
+  if (!cams) top.Fail("camera", "at least one [[camera]] is required");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < cams->size(); ++i) {
+    const Fields f(*cams->get(i)->as_table(), path, "camera[" + std::to_string(i) + "]");
+    s.cameras.push_back(ParseCamera(f));
+    if (!names.insert(s.cameras.back().name).second) f.Fail("name", "duplicate camera '" + s.cameras.back().name + "'");
+  }
+  const toml::table empty;
+  s.lighting.ambient = 0.3;
+  if (!track::ParseLighting(Fields(top.SubTable("lighting", empty), path, "lighting"), s.lighting)) {
+    glm::dvec3 mean(0.0);
+    for (const SceneCamera& c : s.cameras) mean += c.position / static_cast<double>(s.cameras.size());
+    engine::Light light;
+    light.position_world = mean + glm::dvec3(0.0, 0.0, 2.0);
+    light.intensity = 0.7;
+    s.lighting.lights.push_back(light);
+  }
+  s.background = ParseBackground(Fields(top.SubTable("background", empty), path, "background"));
+  return s;
+}
+
+Scene LoadScene(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot read the scene file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseScene(text.str(), path);
+}
+
+Scene ScaledScene(const Scene& scene, double scale) {
+  if (!(scale > 0) || !std::isfinite(scale)) throw InvalidArgument("scene scale must be > 0");
+  Scene out = scene;
+  for (SceneCamera& c : out.cameras) {
+    c.width = std::max(1, static_cast<int>(std::lround(c.width * scale)));
+    c.height = std::max(1, static_cast<int>(std::lround(c.height * scale)));
+    c.focal_px *= scale;
+  }
+  out.background.texture_px *= scale;
+  return out;
+}
+
+std::vector<engine::View> SceneViews(const Scene& scene) {
+  std::vector<engine::View> views;
+  for (const SceneCamera& c : scene.cameras) {
+    // engine::synthetic::LookAtView: image x horizontal (world z up is up in
+    // the image; a camera looking straight down has +x up), principal point
+    // at the image centre; then the exact focal length.
+    const double hfov_deg = 2.0 * glm::degrees(std::atan(0.5 * c.width / c.focal_px));
+    engine::View v = engine::synthetic::LookAtView(c.position, c.look_at, c.width, c.height, hfov_deg);
+    v.fx = v.fy = c.focal_px;
+    views.push_back(v);
+  }
+  return views;
+}
+
+camera::CameraSet SceneCameras(const Scene& scene) {
+  const std::vector<engine::View> views = SceneViews(scene);
+  camera::CameraSet out;
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    camera::Camera c;
+    c.name = scene.cameras[i].name;
+    c.width = views[i].width;
+    c.height = views[i].height;
+    c.fx = views[i].fx, c.fy = views[i].fy, c.cx = views[i].cx, c.cy = views[i].cy;
+    c.cam_from_world = views[i].cam_from_world;
+    out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace ellitrack::synth

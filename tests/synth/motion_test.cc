@@ -1,0 +1,68 @@
+#include "synth/motion.h"
+
+#include <fstream>
+
+#include <catch2/catch.hpp>
+
+#include "core/error.h"
+#include "common/temp_dir.h"
+#include "synth_test_util.h"
+
+namespace ellitrack::synth {
+namespace {
+
+using Catch::Matchers::Contains;
+
+std::string Error(const std::string& path) {
+  try {
+    LoadMotion(path, testing::Adult());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void Write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+TEST_CASE("a motion is a pose CSV with the model's DoF; its rate comes from the time column") {
+  test_support::TempDir dir;
+  const std::string path = dir.File("m.csv");
+  testing::WriteTestMotion(path, 4, 30.0);
+  const Motion m = LoadMotion(path, testing::Adult());
+  REQUIRE(m.poses.size() == 4);
+  CHECK(m.fps == 30.0);  // 1/30 s written with 6 decimals, rounded back
+  CHECK(m.frames == std::vector<int>{0, 1, 2, 3});
+  CHECK(m.poses[2].dof[2] == Approx(1.03));
+
+  testing::WriteTestMotion(path, 1);
+  CHECK(LoadMotion(path, testing::Adult()).fps == 25.0);
+}
+
+TEST_CASE("motion errors name the file and the column") {
+  test_support::TempDir dir;
+  const std::string path = dir.File("m.csv");
+  testing::WriteTestMotion(path, 3);
+  const std::string text = Slurp(path);
+  std::string bad = text;
+  bad.replace(bad.find("l_knee_flexion"), 14, "l_knee_flex");
+  Write(path, bad);
+  CHECK_THAT(Error(path), Contains("m.csv: line 1: column") && Contains("'l_knee_flex' where the model has 'l_knee_flexion'"));
+  // NaN (an empty field) in a DoF.
+  bad = text;
+  const std::size_t line2 = bad.find('\n') + 1;
+  const std::size_t f3 = bad.find(',', bad.find(',', bad.find(',', line2) + 1) + 1);  // after root_x
+  bad.replace(f3 + 1, bad.find(',', f3 + 1) - f3 - 1, "nan");
+  Write(path, bad);
+  CHECK_THAT(Error(path), Contains("m.csv: frame 0: root_y: missing or not a number"));
+  Write(path, text.substr(0, text.find('\n') + 1));
+  CHECK_THAT(Error(path), Contains("no rows"));
+  CHECK_THROWS_AS(LoadMotion(dir.File("none.csv"), testing::Adult()), InputError);
+}
+
+}  // namespace
+}  // namespace ellitrack::synth

@@ -1,0 +1,98 @@
+#include "synth/synth.h"
+
+#include <filesystem>
+
+#include <catch2/catch.hpp>
+
+#include "body/kinematics.h"
+#include "camera/points_csv.h"
+#include "common/temp_dir.h"
+#include "core/error.h"
+#include "io/image_file.h"
+#include "io/result_csv.h"
+#include "track/session.h"
+#include "track/session_inputs.h"
+#include "synth_test_util.h"
+
+namespace ellitrack::synth {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST_CASE("the writer makes a sequence whose session.toml the tracker loads as is") {
+  test_support::TempDir dir;
+  testing::WriteTestMotion(dir.File("m.csv"), 4, 50.0);
+  const Scene scene = testing::PaperScene(0.125);  // 96 x 72
+  const Motion motion = LoadMotion(dir.File("m.csv"), testing::Adult());
+  SynthOptions options;
+  options.out_dir = dir.File("out");
+  options.frames = "1:4";
+  std::vector<int> progress;
+  const SynthResult r =
+      WriteSynthSequence(scene, testing::Adult(), motion, options, [&](int done, int) { progress.push_back(done); });
+  CHECK(r.frames == 3);
+  CHECK(r.fps == 50.0);
+  CHECK(progress == std::vector<int>{1, 2, 3});
+  for (const char* cam : {"front", "side", "top"}) {
+    for (int k = 0; k < 3; ++k) CHECK(fs::exists(dir.File("out/" + std::string(cam) + "/000" + std::to_string(k) + ".png")));
+    CHECK_FALSE(fs::exists(dir.File("out/" + std::string(cam) + "/0003.png")));
+    CHECK(io::ReadImageRgb8(dir.File("out/background/" + std::string(cam) + ".png")).size() == cv::Size(96, 72));
+    CHECK(camera::ReadImagePoints(dir.File("out/digitised/" + std::string(cam) + ".csv")).size() >= 10);
+  }
+  const io::PoseTable truth = io::ReadPoseCsv(dir.File("out/truth.csv"));
+  REQUIRE(truth.rows.size() == 3);
+  CHECK(truth.rows[0].frame == 0);
+  CHECK(truth.rows[2].time == Approx(0.04));
+  CHECK(truth.rows[1].dof[2] == Approx(testing::TestPose(2).dof[2]));  // motion row 2
+  CHECK(io::ReadJointsCsv(dir.File("out/joints.csv")).rows.size() == 3);
+
+  const track::Session s = track::LoadSession(r.session_file, "/nonexistent/model.toml");
+  REQUIRE(s.cameras.size() == 3);
+  CHECK(s.cameras[1].name == "side");
+  CHECK(s.fps == 50.0);
+  CHECK(s.frames == "0:3");
+  CHECK(s.score.weights.background);
+  CHECK(s.lighting.lights.size() == 2);
+  CHECK(s.lighting.lights[0].position_world == scene.lighting.lights[0].position_world);
+  CHECK(s.output.folder == dir.File("out/track"));
+  CHECK(body::DofNames(s.model) == body::DofNames(testing::Adult()));
+  track::SessionInputs inputs(s);
+  CHECK(inputs.frame_count() == 3);
+  CHECK(inputs.backgrounds().size() == 3);
+  CHECK(inputs.views()[2].width == 96);
+  CHECK(inputs.views()[2].fx == Approx(SceneViews(scene)[2].fx));
+  // The digitised points (1 px noise at 96 x 72, i.e. ~3 cm) triangulate to
+  // an initial pose near the truth.
+  const body::Pose start = track::InitialPose(s, inputs.cameras());
+  const auto truth_joints = body::JointCentres(testing::Adult(), testing::TestPose(1));
+  const auto start_joints = body::JointCentres(testing::Adult(), start);
+  CHECK(glm::length(truth_joints[0] - start_joints[0]) < 0.1);
+
+  // Frames are seeded by (seed, motion row, camera): motion row 2 alone is the same image.
+  SynthOptions one = options;
+  one.out_dir = dir.File("one");
+  one.frames = "2:3";
+  WriteSynthSequence(scene, testing::Adult(), motion, one);
+  CHECK(cv::norm(io::ReadImageRgb8(dir.File("one/top/0000.png")), io::ReadImageRgb8(dir.File("out/top/0001.png")),
+                 cv::NORM_INF) == 0);
+  CHECK(cv::norm(io::ReadImageRgb8(dir.File("one/top/0000.png")), io::ReadImageRgb8(dir.File("out/top/0000.png")),
+                 cv::NORM_INF) > 0);
+  CHECK(cv::norm(io::ReadImageRgb8(dir.File("one/background/top.png")),
+                 io::ReadImageRgb8(dir.File("out/background/top.png")), cv::NORM_INF) == 0);
+}
+
+TEST_CASE("writer errors") {
+  test_support::TempDir dir;
+  testing::WriteTestMotion(dir.File("m.csv"), 2);
+  const Motion motion = LoadMotion(dir.File("m.csv"), testing::Adult());
+  SynthOptions options;
+  options.out_dir = dir.File("out");
+  options.frames = "0:5";
+  CHECK_THROWS_AS(WriteSynthSequence(testing::PaperScene(0.125), testing::Adult(), motion, options), Error);
+  options.frames.assign(1, ':');
+  options.digitise_noise_px = -1;
+  CHECK_THROWS_AS(WriteSynthSequence(testing::PaperScene(0.125), testing::Adult(), motion, options), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace ellitrack::synth
