@@ -1,6 +1,7 @@
 #include "synth/synth.h"
 
 #include <cmath>
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -31,10 +32,11 @@ std::string FramePath(const std::string& dir, const std::string& camera, int fra
   return (fs::path(dir) / camera / name).string();
 }
 
+// Shortest text that reads back to the same double.
 std::string Number(double v) {
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 void WriteDigitised(const std::string& path, const camera::Camera& cam, const std::vector<std::string>& names,

@@ -1,5 +1,6 @@
 #include "track/lighting_toml.h"
 
+#include <charconv>
 #include <cstdio>
 
 namespace ellitrack::track {
@@ -29,10 +30,11 @@ bool ParseLighting(const Fields& f, engine::Lighting& lighting) {
 
 namespace {
 
+// Shortest text that reads back to the same double.
 std::string Exact(double v) {
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 std::string Vec(const glm::dvec3& v) {
