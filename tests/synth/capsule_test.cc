@@ -65,7 +65,7 @@ TEST_CASE("capsule ray intersection agrees with brute-force sampling along the r
   CHECK(misses > 20);
 }
 
-TEST_CASE("a ray from inside the capsule sees nothing; h = 0 is the ellipsoid") {
+TEST_CASE("a ray from inside the capsule sees nothing, and h = 0 is the ellipsoid") {
   std::mt19937 rng(4);
   const Capsule c = RandomCapsule(rng, 0.0);
   const glm::dvec3 centre = -(glm::inverse(c.linear) * c.offset);

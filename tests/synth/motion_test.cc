@@ -29,7 +29,7 @@ std::string Slurp(const std::string& path) {
 
 void Write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
-TEST_CASE("a motion is a pose CSV with the model's DoF; its rate comes from the time column") {
+TEST_CASE("a motion is a pose CSV with the model's DoF and its rate comes from the time column") {
   test_support::TempDir dir;
   const std::string path = dir.File("m.csv");
   testing::WriteTestMotion(path, 4, 30.0);

@@ -64,7 +64,7 @@ TEST_CASE("the paper scene has front, side and top cameras framing the somersaul
   CHECK(b->y < a->y);
 }
 
-TEST_CASE("hfov and focal give the same camera; ScaledScene keeps the field of view") {
+TEST_CASE("hfov and focal give the same camera, and ScaledScene keeps the field of view") {
   const Scene s = ParseScene(kMinimal, "s.toml");
   CHECK(s.cameras[0].focal_px == 100);
   CHECK(s.lighting.lights.size() == 1);  // the default light
