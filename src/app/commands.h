@@ -14,6 +14,7 @@ void AddModelCommand(CLI::App& app);
 void AddTrackCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 void AddCompareCommand(CLI::App& app);
+void AddSynthCommand(CLI::App& app);
 
 // The installed default body model: $ELLITRACK_ASSET_DIR (else the build's
 // assets folder) + "/models/adult.toml".

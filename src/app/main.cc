@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   ellitrack::app::AddTrackCommand(app);
   ellitrack::app::AddRenderCommand(app);
   ellitrack::app::AddCompareCommand(app);
+  ellitrack::app::AddSynthCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
