@@ -27,6 +27,65 @@ SearchProblem MakeProblem(const Stage& stage, const Round& round, const std::vec
   return p;
 }
 
+// DoF groups of a stage that the alternatives switch as a unit: the root's
+// translation, the root's rotation, and each joint's angles.
+std::vector<std::vector<int>> JointGroups(const std::vector<int>& dofs) {
+  std::vector<std::vector<int>> groups;
+  int last_key = -1;
+  for (int d : dofs) {
+    const int key = d < 3 ? 0 : (d < body::kRootDofCount ? 1 : 2 + (d - body::kRootDofCount) / body::kAnglesPerJoint);
+    if (groups.empty() || key != last_key) groups.emplace_back();
+    groups.back().push_back(d);
+    last_key = key;
+  }
+  return groups;
+}
+
+// TrackOptions::alternatives for one stage: returns the improved start.
+body::Pose HedgeStart(Objective& objective, const body::BodyModel& model, const SearchProblem& problem,
+                      const body::Pose& start, const std::vector<body::Pose>& alternatives, long& evaluations,
+                      long& calls) {
+  const std::vector<std::vector<int>> groups = JointGroups(problem.dofs);
+  std::vector<body::Pose> cands = {start};
+  std::vector<std::size_t> group_of = {groups.size()};
+  for (const body::Pose& alt : alternatives)
+    for (double f : {1.0, 0.5})
+      for (std::size_t g = 0; g < groups.size(); ++g) {
+        body::Pose p = start;
+        for (int d : groups[g]) p.dof[static_cast<std::size_t>(d)] += f * (alt.dof[static_cast<std::size_t>(d)] - start.dof[static_cast<std::size_t>(d)]);
+        p = body::ClampToLimits(model, p);
+        if (p.dof == start.dof) continue;
+        cands.push_back(std::move(p));
+        group_of.push_back(g);
+      }
+  if (cands.size() == 1) return start;
+  std::vector<double> scores = objective.Evaluate(cands, problem.segments, problem.level, &start);
+  evaluations += static_cast<long>(cands.size());
+  ++calls;
+  // Best option per group, and the best single change.
+  std::vector<std::size_t> best(groups.size(), 0);
+  std::size_t best_single = 0;
+  for (std::size_t c = 1; c < cands.size(); ++c) {
+    const std::size_t g = group_of[c];
+    if (scores[c] < scores[best[g]]) best[g] = c;
+    if (scores[c] < scores[best_single]) best_single = c;
+  }
+  if (best_single == 0) return start;
+  body::Pose combined = start;
+  int changed = 0;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    if (best[g] == 0) continue;
+    for (int d : groups[g]) combined.dof[static_cast<std::size_t>(d)] = cands[best[g]].dof[static_cast<std::size_t>(d)];
+    ++changed;
+  }
+  if (changed < 2) return cands[best_single];
+  const body::Pose both[] = {combined};
+  const double combined_score = objective.Evaluate(both, problem.segments, problem.level, &start)[0];
+  evaluations += 1;
+  ++calls;
+  return combined_score < scores[best_single] ? combined : cands[best_single];
+}
+
 }  // namespace
 
 FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, const Schedule& schedule,
@@ -46,13 +105,18 @@ FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, con
           MakeProblem(stage, round, schedule.free, schedule.RenderedSegments(r, k), schedule.max_evaluations);
       if (problem.dofs.empty()) continue;
       const auto ts = std::chrono::steady_clock::now();
+      long hedge_evaluations = 0, hedge_calls = 0;
+      if (r == 0 && !options.alternatives.empty())
+        result.pose = HedgeStart(objective, model, problem, result.pose, options.alternatives, hedge_evaluations,
+                                 hedge_calls);
       const SearchResult sr =
           round.method == Method::kPattern
               ? PatternSearch(objective, problem, result.pose, PatternOptions{stage.pairs, round.min_step_scale, round.shrink})
               : SingleVariableSearch(objective, problem, result.pose);
       result.pose = sr.pose;
-      result.stages.push_back(StageTiming{stage.name, static_cast<int>(r), round.level, sr.evaluations,
-                                          sr.calls, sr.score, Seconds(ts)});
+      result.stages.push_back(StageTiming{stage.name, static_cast<int>(r), round.level,
+                                          sr.evaluations + hedge_evaluations, sr.calls + hedge_calls, sr.score,
+                                          Seconds(ts)});
     }
   }
   const body::Pose final_pose[] = {result.pose};
@@ -79,7 +143,9 @@ std::vector<FrameResult> TrackSequence(engine::Engine& engine, const body::BodyM
                             ": the score's background term needs background images (or set weights.background = false)");
     engine.SetImages(std::move(frame_images));
     const body::Pose start = PredictPose(model, history, initial, options.prediction);
-    FrameResult r = TrackFrame(engine, model, schedule, start, options.track);
+    TrackOptions track = options.track;
+    if (history.size() >= 2) track.alternatives.push_back(history.back());
+    FrameResult r = TrackFrame(engine, model, schedule, start, track);
     history.push_back(r.pose);
     if (history.size() > 2) history.erase(history.begin());
     if (on_result) on_result(frame, r);

@@ -41,6 +41,14 @@ struct FrameResult {
 
 struct TrackOptions {
   ScoreOptions score;
+  // Other plausible starts (TrackSequence: the previous frame's result, when
+  // the start is an extrapolation). Before each stage of the first round,
+  // every joint of the stage (the root: its translation and its rotation)
+  // is also tried at each alternative's values and half-way to them, in one
+  // batch; each joint takes its best option, and the combination is kept
+  // when it beats the best single change. A fast limb that stops (the
+  // extrapolation overshoots by tens of degrees) is then found again.
+  std::vector<body::Pose> alternatives;
 };
 
 // Tracks one frame from `start`. The engine must have its scene and this
@@ -67,7 +75,8 @@ struct SequenceOptions {
 };
 
 // For each frame: images(frame) -> engine.SetImages, PredictPose from the
-// last two results (or `initial`), TrackFrame, on_result(frame, result).
+// last two results (or `initial`), TrackFrame (with the previous result as
+// the alternative start once there are two), on_result(frame, result).
 // The engine must have its scene set. Returns the results in order. Throws
 // InvalidArgument when images() returns null, or returns images without
 // backgrounds while options.track.score.weights.background is set.
