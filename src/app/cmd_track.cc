@@ -22,12 +22,25 @@
 
 namespace ellitrack::app {
 
-std::string DefaultModelPath() {
+std::string AssetPath(const std::string& relative) {
   const char* dir = std::getenv("ELLITRACK_ASSET_DIR");
-  return std::string(dir && *dir ? dir : ELLITRACK_ASSET_DIR) + "/models/adult.toml";
+  return std::string(dir && *dir ? dir : ELLITRACK_ASSET_DIR) + "/" + relative;
 }
 
+std::string DefaultModelPath() { return AssetPath("models/adult.toml"); }
+
 void PrintWarning(const std::string& line) { std::fprintf(stderr, "ellitrack: warning: %s\n", line.c_str()); }
+
+void PrintProgress(const track::Progress& p) {
+  const double rate = p.elapsed_s > 0 ? p.done / p.elapsed_s : 0.0;
+  const int eta = rate > 0 ? static_cast<int>((p.total - p.done) / rate + 0.5) : 0;
+  const int width = 30, filled = p.total > 0 ? width * p.done / p.total : width;
+  std::fprintf(stderr, "\r[%s%s] %d/%d frames, %.2f fields/s, ETA %d:%02d ", std::string(filled, '#').c_str(),
+               std::string(width - filled, '.').c_str(), p.done, p.total, rate, eta / 60, eta % 60);
+  if (p.done == p.total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
 
 namespace {
 
@@ -53,15 +66,6 @@ void InstallStopHandler() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-void PrintProgress(const track::Progress& p) {
-  const double rate = p.elapsed_s > 0 ? p.done / p.elapsed_s : 0.0;
-  const int eta = rate > 0 ? static_cast<int>((p.total - p.done) / rate + 0.5) : 0;
-  const int width = 30, filled = p.total > 0 ? width * p.done / p.total : width;
-  std::fprintf(stderr, "\r[%s%s] %d/%d frames, %.2f fields/s, ETA %d:%02d ", std::string(filled, '#').c_str(),
-               std::string(width - filled, '.').c_str(), p.done, p.total, rate, eta / 60, eta % 60);
-  if (p.done == p.total) std::fprintf(stderr, "\n");
-  std::fflush(stderr);
-}
 
 void RunTrackCommand(const TrackArgs& a) {
   const track::Session session = track::LoadSession(a.session, DefaultModelPath());

@@ -7,6 +7,10 @@
 
 #include <CLI/CLI.hpp>
 
+namespace ellitrack::track {
+struct Progress;
+}
+
 namespace ellitrack::app {
 
 void AddBenchCommand(CLI::App& app);
@@ -15,7 +19,11 @@ void AddTrackCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 void AddCompareCommand(CLI::App& app);
 void AddSynthCommand(CLI::App& app);
+void AddDemoCommand(CLI::App& app);
 
+// The installed assets folder: $ELLITRACK_ASSET_DIR, else the build's
+// (the source tree's assets/); AssetPath("models/adult.toml") etc.
+std::string AssetPath(const std::string& relative);
 // The installed default body model: $ELLITRACK_ASSET_DIR (else the build's
 // assets folder) + "/models/adult.toml".
 std::string DefaultModelPath();
@@ -24,6 +32,9 @@ std::string DefaultModelPath();
 struct ExitCode {
   int code = 0;
 };
+
+// A one-line progress bar on stderr (frames done, fields/s, ETA).
+void PrintProgress(const track::Progress& p);
 
 // "ellitrack: warning: <line>" on stderr.
 void PrintWarning(const std::string& line);

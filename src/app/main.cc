@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   ellitrack::app::AddRenderCommand(app);
   ellitrack::app::AddCompareCommand(app);
   ellitrack::app::AddSynthCommand(app);
+  ellitrack::app::AddDemoCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

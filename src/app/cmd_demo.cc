@@ -1,0 +1,151 @@
+// `ellitrack demo [--out DIR] [--motion NAME|CSV] [--scene TOML] [--scale S]
+//  [--frames A:B] [--noise SIGMA] [--blur PX] [--device NAME] [--quiet]`:
+// the README's main job, on embedded data only. Renders a motion (default
+// the paper's half-twisting somersault, assets/motions) of the mismatched
+// target body into the paper's three cameras (assets/scenes/paper.toml) with
+// sensor noise and blur (`synth`), tracks it from digitised start points with
+// all 57 DoF free (`track`), and compares the result with the truth
+// (`compare`): Table 1 of the paper for the variables the motion moves, the
+// joint centres, seconds per frame, and where the montage videos are.
+// Everything goes to DIR (default: a new folder /tmp/ellitrack-demo-XXXXXX,
+// kept): DIR/synth (the sequence and its truth), DIR/track (the tracker's
+// outputs), DIR/comparison.json.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "body/model_io.h"
+#include "core/error.h"
+#include "eval/compare.h"
+#include "io/result_csv.h"
+#include "synth/synth.h"
+#include "track/run.h"
+#include "track/session.h"
+
+namespace ellitrack::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct DemoArgs {
+  std::string out, motion = "half_twisting_somersault", scene, frames = ":", device;
+  double scale = 1.0, noise = 2.0, blur = 0.5;
+  bool quiet = false;
+};
+
+// The goals for the moved variables (benchmark figures, printed).
+constexpr double kGoalRmsMm = 2.0, kGoalRmsDeg = 0.5, kGoalMaxMm = 4.0, kGoalMaxDeg = 1.2;
+
+std::string MotionPath(const std::string& motion) {
+  if (motion.find('/') != std::string::npos || fs::path(motion).extension() == ".csv") return motion;
+  return AssetPath("motions/" + motion + ".csv");
+}
+
+std::string MakeOutDir(const std::string& requested) {
+  if (!requested.empty()) return requested;
+  std::string templ = (fs::temp_directory_path() / "ellitrack-demo-XXXXXX").string();
+  if (!mkdtemp(templ.data())) throw InputError(templ, "", "cannot create a temporary folder");
+  return templ;
+}
+
+void Run(const DemoArgs& a) {
+  if (!(a.scale > 0 && a.scale <= 4)) throw InvalidArgument("--scale: must be in (0, 4]");
+  if (!(a.noise >= 0 && a.noise <= 255)) throw InvalidArgument("--noise: must be in [0, 255]");
+  if (!(a.blur >= 0 && a.blur <= 100)) throw InvalidArgument("--blur: must be in [0, 100]");
+  const std::string out = MakeOutDir(a.out);
+  const bool show = !a.quiet && isatty(STDERR_FILENO);
+  const std::string scene_file = a.scene.empty() ? AssetPath("scenes/paper.toml") : a.scene;
+  const synth::Scene scene = synth::ScaledScene(synth::LoadScene(scene_file), a.scale);
+  const body::BodyModel model = body::LoadModel(DefaultModelPath());
+  const synth::Motion motion = synth::LoadMotion(MotionPath(a.motion), model);
+
+  // 1. The synthetic sequence and its truth.
+  synth::SynthOptions so;
+  so.out_dir = (fs::path(out) / "synth").string();
+  so.frames = a.frames;
+  so.sensor = {a.blur, a.noise};
+  if (!a.quiet)
+    std::printf("demo: rendering %s (%s) into %zu cameras at %dx%d, noise %g, blur %g px -> %s\n",
+                fs::path(motion.file).filename().c_str(), scene_file.c_str(), scene.cameras.size(),
+                scene.cameras.empty() ? 0 : scene.cameras[0].width, scene.cameras.empty() ? 0 : scene.cameras[0].height,
+                a.noise, a.blur, so.out_dir.c_str());
+  const synth::SynthResult sr = synth::WriteSynthSequence(scene, model, motion, so, [&](int done, int total) {
+    if (!show) return;
+    std::fprintf(stderr, "\rsynth: %d/%d frames ", done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  });
+
+  // 2. Track it, as `ellitrack track DIR/synth/session.toml` would.
+  const track::Session session = track::LoadSession(sr.session_file, DefaultModelPath());
+  track::RunOptions ro;
+  ro.out_dir = (fs::path(out) / "track").string();
+  ro.device = a.device;
+  ro.warn = PrintWarning;
+  if (show) ro.progress = PrintProgress;
+  if (!a.quiet) std::printf("demo: tracking %d frames, all %d DoF free -> %s\n", sr.frames, model.DofCount(), ro.out_dir.c_str());
+  const track::RunSummary run = track::RunTrack(session, ro);
+  for (const std::string& m : run.validation_messages) PrintWarning("Vulkan validation: " + m);
+
+  // 3. Compare with the truth.
+  const std::string tracked = ro.out_dir + "/pose.csv", truth = so.out_dir + "/truth.csv";
+  const io::PoseTable truth_table = io::ReadPoseCsv(truth);
+  const eval::PoseComparison pc = eval::ComparePoses(io::ReadPoseCsv(tracked), truth_table,
+                                                     eval::VaryingVariables(truth_table), tracked, truth);
+  const eval::JointsComparison jc = eval::CompareJointsFiles(ro.out_dir + "/joints.csv", so.out_dir + "/joints.csv");
+  const double s_per_frame = run.frames > 0 ? run.wall_s / run.frames : 0.0;
+  bool met = true;
+  for (const eval::VariableError& v : pc.variables) {
+    const bool mm = v.unit == eval::Unit::kMillimetre;
+    met = met && v.rms_error <= (mm ? kGoalRmsMm : kGoalRmsDeg) && v.max_error <= (mm ? kGoalMaxMm : kGoalMaxDeg);
+  }
+  nlohmann::json j;
+  j["poses"] = eval::ToJson(pc);
+  j["joints"] = eval::ToJson(jc);
+  j["seconds_per_frame"] = s_per_frame;
+  j["device"] = run.device;
+  j["goals"] = {{"rms_mm", kGoalRmsMm}, {"rms_deg", kGoalRmsDeg}, {"max_mm", kGoalMaxMm}, {"max_deg", kGoalMaxDeg},
+                {"met", met}};
+  const std::string json_file = out + "/comparison.json";
+  std::ofstream(json_file) << j.dump(2) << "\n";
+  if (a.quiet) return;
+  std::printf("\n%s\n%s\n", eval::FormatTable(pc).c_str(), eval::FormatTable(jc).c_str());
+  std::printf("time: %.2f s per frame (%d frames, %s)\n", s_per_frame, run.frames, run.device.c_str());
+  std::printf("goals (RMS <= %g mm / %g deg, max <= %g mm / %g deg on every moved variable): %s\n", kGoalRmsMm,
+              kGoalRmsDeg, kGoalMaxMm, kGoalMaxDeg, met ? "met" : "not met");
+  std::printf("montage videos (video | model | target through the mask): %s/montage_<camera>.avi\n",
+              ro.out_dir.c_str());
+  std::printf("figures as JSON: %s\n", json_file.c_str());
+}
+
+}  // namespace
+
+void AddDemoCommand(CLI::App& app) {
+  auto args = std::make_shared<DemoArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "demo", "Render a synthetic movement, track it with all 57 DoF free and compare with the truth (embedded data)");
+  cmd->add_option("--out", args->out, "Output folder (default: a new /tmp/ellitrack-demo-XXXXXX, kept)");
+  cmd->add_option("--motion", args->motion,
+                  "Motion: half_twisting_somersault, star_jump, piked_somersault (assets/motions) or a pose CSV");
+  cmd->add_option("--scene", args->scene, "Scene file (default: assets/scenes/paper.toml)");
+  cmd->add_option("--scale", args->scale, "Image size factor (focal lengths scale with it; 1 = 768x576)");
+  cmd->add_option("--frames", args->frames, "Motion rows A:B (default: all)");
+  cmd->add_option("--noise", args->noise, "Sensor noise sigma, grey levels of 255 (default 2)");
+  cmd->add_option("--blur", args->blur, "Gaussian blur sigma, pixels (default 0.5)");
+  cmd->add_option("--device", args->device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
+  cmd->add_flag("--quiet", args->quiet, "Only errors; the figures are in DIR/comparison.json");
+  cmd->callback([args] { Run(*args); });
+}
+
+}  // namespace ellitrack::app

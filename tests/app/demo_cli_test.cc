@@ -1,0 +1,84 @@
+// End-to-end test of `ellitrack demo` (the README's main job), reduced: the
+// half-twisting somersault's first 3 frames at half size (384x288), the CPU
+// twin (bit-identical scores to the Vulkan engine, faster under the
+// validation layer), all 57 DoF free, from digitised start points.
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "temp_dir.h"
+
+namespace ellitrack {
+namespace {
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int Run(const test_support::TempDir& dir, const std::string& args, std::string& out, std::string& err) {
+  const std::string cmd = std::string(ELLITRACK_BIN) + " " + args + " >" + dir.File("stdout.txt") + " 2>" +
+                          dir.File("stderr.txt") + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  out = Slurp(dir.File("stdout.txt"));
+  err = Slurp(dir.File("stderr.txt"));
+  return WEXITSTATUS(status);
+}
+
+TEST_CASE("ellitrack demo renders, tracks and compares (reduced: 3 frames, 384x288)") {
+  test_support::TempDir dir;
+  const std::string out_dir = dir.File("demo");
+  std::string out, err;
+  const int code = Run(dir, "demo --out " + out_dir + " --scale 0.5 --frames 0:3 --device cpu", out, err);
+  INFO(out << err);
+  REQUIRE(code == 0);
+  CHECK_THAT(out, Contains("pelvis somersault") && Contains("L-arm abduction") && Contains("s per frame"));
+  for (const char* f : {"synth/truth.csv", "synth/session.toml", "synth/front/0002.png", "track/pose.csv",
+                        "track/joints.csv", "track/summary.json", "track/montage_side.avi", "comparison.json"})
+    CHECK(fs::exists(fs::path(out_dir) / f));
+  const nlohmann::json j = nlohmann::json::parse(Slurp(out_dir + "/comparison.json"));
+  REQUIRE(j["poses"]["frames"].size() == 3);
+  // Bounds at half size (about 10 mm per pixel at the subject), with the
+  // mismatched capsule body, noise 2/255 and 0.5 px blur (measured max:
+  // pelvis 7 mm, root angles 2.1 deg, thighs 4.1 deg, arms 16.5 deg; the
+  // arms' abduction is the weak point of the 57-free search, README). A lost
+  // limb or a broken search gives errors of tens of degrees or decimetres.
+  int checked = 0;
+  for (const auto& v : j["poses"]["variables"]) {
+    const std::string name = v["name"];
+    const double max_error = v["max_error"];
+    double bound = 5.0;                                         // root angles, deg
+    if (name.rfind("root_", 0) == 0 && name.size() == 6) bound = 15.0;  // root_x/y/z, mm
+    if (name.find("hip_flexion") != std::string::npos) bound = 10.0;
+    if (name.find("shoulder_abduction") != std::string::npos) bound = 30.0;
+    INFO(name << " max error " << max_error << " (bound " << bound << ")");
+    CHECK(max_error <= bound);
+    ++checked;
+  }
+  CHECK(checked >= 9);  // the variables the motion moves in frames 0..2
+  CHECK(double(j["joints"]["rms_mm"]) <= 60.0);
+  CHECK(double(j["seconds_per_frame"]) > 0.0);
+}
+
+TEST_CASE("ellitrack demo: bad options give one line and exit code 1") {
+  test_support::TempDir dir;
+  std::string out, err;
+  CHECK(Run(dir, "demo --out " + dir.File("d") + " --scale -1", out, err) == 1);
+  CHECK_THAT(err, Contains("--scale"));
+  CHECK(Run(dir, "demo --out " + dir.File("d") + " --motion " + dir.File("missing.csv"), out, err) == 1);
+  CHECK_THAT(err, Contains("missing.csv"));
+}
+
+}  // namespace
+}  // namespace ellitrack
