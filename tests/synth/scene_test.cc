@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include "camera/camera.h"
+#include "body/kinematics.h"
 #include "core/error.h"
+#include "synth/motion.h"
 #include "synth_test_util.h"
 
 namespace ellitrack::synth {
@@ -41,19 +43,27 @@ TEST_CASE("the paper scene has front, side and top cameras framing the somersaul
   for (const camera::Camera& c : cams) {
     CHECK(c.width == 768);
     CHECK(c.height == 576);
-    // The volume of a half-twisting somersault: pelvis x 0..1 m, z 1..1.8 m,
-    // extremities up to ~1.1 m from it.
-    for (double x : {-1.0, 0.0, 1.0, 2.0})
-      for (double z : {0.0, 1.0, 1.8, 2.9})
-        for (double y : {-0.9, 0.9}) {
-          const auto uv = camera::Project(c, {x, y, z});
-          INFO(c.name << " " << x << " " << y << " " << z);
-          REQUIRE(uv);
-          CHECK(uv->x > 0);
-          CHECK(uv->x < c.width - 1);
-          CHECK(uv->y > 0);
-          CHECK(uv->y < c.height - 1);
-        }
+  }
+  // Every joint centre and tip of every asset motion, 5 cm out from it along
+  // each axis (the solids' reach), lies inside every camera's image.
+  const body::BodyModel& model = testing::Adult();
+  for (const char* name : {"half_twisting_somersault", "star_jump", "piked_somersault"}) {
+    const Motion motion = LoadMotion(testing::SourceDir() + "/assets/motions/" + name + ".csv", model);
+    for (std::size_t f = 0; f < motion.poses.size(); ++f)
+      for (const glm::dvec3& p : body::JointCentres(model, motion.poses[f]))
+        for (const camera::Camera& c : cams)
+          for (int axis = 0; axis < 3; ++axis)
+            for (double sign : {-1.0, 1.0}) {
+              glm::dvec3 q = p;
+              q[axis] += sign * 0.05;
+              const auto uv = camera::Project(c, q);
+              INFO(name << " frame " << f << " camera " << c.name << " point " << q.x << " " << q.y << " " << q.z);
+              REQUIRE(uv);
+              CHECK(uv->x > 0);
+              CHECK(uv->x < c.width - 1);
+              CHECK(uv->y > 0);
+              CHECK(uv->y < c.height - 1);
+            }
   }
   // Front sees the subject's front (+x), side the right (-y), top from above
   // with the direction of travel (+x) up in the image.
