@@ -5,6 +5,7 @@ add_library(ellitrack_track STATIC
   schedule.cc
   optimiser.cc
   prediction.cc
+  moves.cc
   frame_tracker.cc
   lighting_toml.cc
   session.cc

@@ -1,8 +1,10 @@
 #include "track/frame_tracker.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "core/error.h"
+#include "track/moves.h"
 
 namespace ellitrack::track {
 
@@ -86,6 +88,23 @@ body::Pose HedgeStart(Objective& objective, const body::BodyModel& model, const 
   return combined_score < scores[best_single] ? combined : cands[best_single];
 }
 
+// Stage::scan for one segment: JointGrid in one batch (the start included),
+// when the joint's flexion and abduction are both among the problem's DoF.
+body::Pose ScanJoint(Objective& objective, const body::BodyModel& model, const SearchProblem& problem,
+                     const body::Pose& start, int segment, double step_deg, double half_range_deg, long& evaluations,
+                     long& calls) {
+  const int first = body::JointDofIndex(segment);
+  for (int d : {first, first + 1})
+    if (std::find(problem.dofs.begin(), problem.dofs.end(), d) == problem.dofs.end()) return start;
+  std::vector<body::Pose> cands = {start};
+  for (body::Pose& p : JointGrid(model, start, segment, step_deg, half_range_deg))
+    if (p.dof != start.dof) cands.push_back(std::move(p));
+  const std::vector<double> scores = objective.Evaluate(cands, problem.segments, problem.level, &start);
+  evaluations += static_cast<long>(cands.size());
+  ++calls;
+  return cands[static_cast<std::size_t>(std::min_element(scores.begin(), scores.end()) - scores.begin())];
+}
+
 }  // namespace
 
 FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, const Schedule& schedule,
@@ -97,8 +116,19 @@ FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, con
   EngineObjective objective(engine, model, options.score);
   FrameResult result;
   result.pose = body::ClampToLimits(model, start);
+  // The frame's objective: level 0, every scheduled segment. A round is kept
+  // only when it improves it (a coarse round can drift: started at the truth,
+  // the ¼-resolution round moved away from it and the full-resolution round
+  // did not come back).
+  const std::uint64_t all_segments = schedule.RenderedSegments(schedule.rounds.size(), 0);
+  auto frame_score = [&](const body::Pose& p) {
+    const body::Pose one[] = {p};
+    return objective.Evaluate(one, all_segments, 0)[0];
+  };
+  double best_score = frame_score(result.pose);
   for (std::size_t r = 0; r < schedule.rounds.size(); ++r) {
     const Round& round = schedule.rounds[r];
+    const body::Pose round_start = result.pose;
     for (std::size_t k = 0; k < schedule.stages.size(); ++k) {
       const Stage& stage = schedule.stages[k];
       const SearchProblem problem =
@@ -109,18 +139,24 @@ FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, con
       if (r == 0 && !options.alternatives.empty())
         result.pose = HedgeStart(objective, model, problem, result.pose, options.alternatives, hedge_evaluations,
                                  hedge_calls);
+      if (r == 0)
+        for (int seg : stage.scan)
+          result.pose = ScanJoint(objective, model, problem, result.pose, seg, stage.scan_step_deg,
+                                  stage.scan_range_deg, hedge_evaluations, hedge_calls);
       const SearchResult sr =
           round.method == Method::kPattern
               ? PatternSearch(objective, problem, result.pose, PatternOptions{stage.pairs, round.min_step_scale, round.shrink})
-              : SingleVariableSearch(objective, problem, result.pose);
+              : SingleVariableSearch(objective, problem, result.pose, SingleOptions{stage.isolated});
       result.pose = sr.pose;
       result.stages.push_back(StageTiming{stage.name, static_cast<int>(r), round.level,
                                           sr.evaluations + hedge_evaluations, sr.calls + hedge_calls, sr.score,
                                           Seconds(ts)});
     }
+    const double score = frame_score(result.pose);
+    if (score < best_score) best_score = score;
+    else result.pose = round_start;
   }
-  const body::Pose final_pose[] = {result.pose};
-  result.score = objective.Evaluate(final_pose, schedule.RenderedSegments(schedule.rounds.size(), 0), 0)[0];
+  result.score = best_score;
   result.evaluations = objective.evaluations();
   result.score_calls = objective.calls();
   result.wall_s = Seconds(t0);

@@ -6,6 +6,7 @@
 
 #include "body/kinematics.h"
 #include "core/error.h"
+#include "track/moves.h"
 
 namespace ellitrack::track {
 
@@ -53,6 +54,13 @@ std::vector<double> EngineObjective::DoEvaluate(std::span<const body::Pose> pose
 namespace {
 
 std::vector<body::Limits> LimitsOf(const body::BodyModel& model) { return body::DofLimits(model); }
+
+// Per DoF of the model: whether the problem optimises it.
+std::vector<bool> AllowedDofs(const SearchProblem& problem, const body::BodyModel& model) {
+  std::vector<bool> allowed(static_cast<std::size_t>(model.DofCount()), false);
+  for (int d : problem.dofs) allowed[static_cast<std::size_t>(d)] = true;
+  return allowed;
+}
 
 // Runs `objective` on `poses`, updating the search's counters.
 // The search's current pose is the reference for incremental scoring.
@@ -180,68 +188,108 @@ std::optional<double> ParabolaVertex(const std::array<double, 3>& x, const std::
   return v;
 }
 
-SearchResult SingleVariableSearch(Objective& objective, const SearchProblem& problem, const body::Pose& start) {
+SearchResult SingleVariableSearch(Objective& objective, const SearchProblem& problem, const body::Pose& start,
+                                  const SingleOptions& options) {
   const body::BodyModel& model = objective.model();
   CheckProblem(problem, start, model);
   const std::vector<body::Limits> limits = LimitsOf(model);
+  const IsolatedMoves isolated(model);
+  const std::vector<bool> allowed = AllowedDofs(problem, model);
   SearchResult result;
   result.pose = body::ClampToLimits(model, start);
   result.score = Score(objective, problem, {result.pose}, result)[0];
-  for (std::size_t i = 0; i < problem.dofs.size() && result.evaluations < problem.max_evaluations; ++i) {
-    const std::size_t d = static_cast<std::size_t>(problem.dofs[i]);
-    const double s = problem.steps[i];
-    const body::Limits lim = limits[d];
-    // Probed values of this DoF and their scores, the centre included.
-    std::vector<std::pair<double, double>> probes = {{result.pose.dof[d], result.score}};
-    auto known = [&](double v) {
-      return std::any_of(probes.begin(), probes.end(), [&](const auto& p) { return p.first == v; });
+  // Directions: each DoF (plain), then, with options.isolated, the isolated
+  // move of each DoF that has one (moves.h).
+  struct Direction {
+    std::size_t entry;
+    bool isolated;
+  };
+  std::vector<Direction> directions;
+  for (std::size_t i = 0; i < problem.dofs.size(); ++i) directions.push_back({i, false});
+  if (options.isolated)
+    for (std::size_t i = 0; i < problem.dofs.size(); ++i)
+      if (isolated.Applicable(problem.dofs[i], allowed)) directions.push_back({i, true});
+  for (const Direction& dir : directions) {
+    if (result.evaluations >= problem.max_evaluations) break;
+    const std::size_t d = static_cast<std::size_t>(problem.dofs[dir.entry]);
+    const double s = problem.steps[dir.entry];
+    const body::Pose base = result.pose;
+    // The pose at offset t along the direction; nullopt outside the limits.
+    auto at = [&](double t) -> std::optional<body::Pose> {
+      if (dir.isolated) return isolated.Move(base, static_cast<int>(d), t);
+      body::Pose p = base;
+      p.dof[d] = limits[d].Clamp(base.dof[d] + t);
+      return p;
+    };
+    // Offset of a pose from `base` along the direction (clamping may shorten it).
+    auto offset_of = [&](const body::Pose& p) { return p.dof[d] - base.dof[d]; };
+    // Probed offsets and their scores, the base included.
+    std::vector<std::pair<double, double>> probes = {{0.0, result.score}};
+    std::vector<body::Pose> probe_poses = {base};
+    auto known = [&](double t) {
+      return std::any_of(probes.begin(), probes.end(), [&](const auto& p) { return p.first == t; });
     };
     auto probe = [&](const std::vector<double>& offsets, double from) {
       std::vector<double> values;
       std::vector<body::Pose> poses;
       for (double o : offsets) {
-        const double v = lim.Clamp(from + o);
-        if (known(v) || std::find(values.begin(), values.end(), v) != values.end()) continue;
-        values.push_back(v);
-        body::Pose p = result.pose;
-        p.dof[d] = v;
-        poses.push_back(std::move(p));
+        std::optional<body::Pose> p = at(from + o);
+        if (!p) continue;
+        const double t = offset_of(*p);
+        if (known(t) || std::find(values.begin(), values.end(), t) != values.end()) continue;
+        values.push_back(t);
+        poses.push_back(std::move(*p));
       }
       if (poses.empty()) return;
       const std::vector<double> sc = Score(objective, problem, poses, result);
-      for (std::size_t k = 0; k < values.size(); ++k) probes.emplace_back(values[k], sc[k]);
+      for (std::size_t k = 0; k < values.size(); ++k) {
+        probes.emplace_back(values[k], sc[k]);
+        probe_poses.push_back(std::move(poses[k]));
+      }
     };
-    probe({-2 * s, -s, s, 2 * s}, result.pose.dof[d]);
+    auto best_probe = [&]() {
+      std::size_t b = 0;
+      for (std::size_t k = 1; k < probes.size(); ++k)
+        if (probes[k].second < probes[b].second) b = k;
+      return b;
+    };
+    probe({-2 * s, -s, s, 2 * s}, 0.0);
     // Keep stepping while the best probe is the outermost one on its side.
     for (;;) {
-      std::sort(probes.begin(), probes.end());
-      const auto best = std::min_element(probes.begin(), probes.end(),
-                                         [](const auto& a, const auto& b) { return a.second < b.second; });
-      const std::size_t bi = static_cast<std::size_t>(best - probes.begin());
-      const double bv = best->first;
-      const std::size_t before = probes.size();
       if (result.evaluations >= problem.max_evaluations) break;
-      if (bi == 0 && bv > lim.min) probe({-s, -2 * s}, bv);
-      else if (bi + 1 == probes.size() && bv < lim.max) probe({s, 2 * s}, bv);
+      const double bv = probes[best_probe()].first;
+      bool lowest = true, highest = true;
+      for (const auto& p : probes) lowest = lowest && p.first >= bv, highest = highest && p.first <= bv;
+      const std::size_t before = probes.size();
+      if (lowest) probe({-s, -2 * s}, bv);
+      else if (highest) probe({s, 2 * s}, bv);
       if (probes.size() == before) break;
     }
-    const auto best = std::min_element(probes.begin(), probes.end(),
-                                       [](const auto& a, const auto& b) { return a.second < b.second; });
-    const std::size_t bi = static_cast<std::size_t>(best - probes.begin());
-    double best_value = best->first, best_score = best->second;
-    if (bi > 0 && bi + 1 < probes.size()) {
+    std::size_t best = best_probe();
+    // The parabola through the best probe and its neighbours (by offset).
+    std::vector<std::size_t> order(probes.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return probes[a].first < probes[b].first; });
+    const std::size_t pos = static_cast<std::size_t>(std::find(order.begin(), order.end(), best) - order.begin());
+    if (pos > 0 && pos + 1 < order.size()) {
+      const auto& lo = probes[order[pos - 1]];
+      const auto& mid = probes[order[pos]];
+      const auto& hi = probes[order[pos + 1]];
       const std::optional<double> vertex =
-          ParabolaVertex({probes[bi - 1].first, probes[bi].first, probes[bi + 1].first},
-                         {probes[bi - 1].second, probes[bi].second, probes[bi + 1].second});
+          ParabolaVertex({lo.first, mid.first, hi.first}, {lo.second, mid.second, hi.second});
       if (vertex && !known(*vertex)) {
-        body::Pose p = result.pose;
-        p.dof[d] = lim.Clamp(*vertex);
-        const double sc = Score(objective, problem, {p}, result)[0];
-        if (sc < best_score) best_value = p.dof[d], best_score = sc;
+        if (std::optional<body::Pose> p = at(*vertex)) {
+          const double sc = Score(objective, problem, {*p}, result)[0];
+          if (sc < probes[best].second) {
+            probes.emplace_back(offset_of(*p), sc);
+            probe_poses.push_back(std::move(*p));
+            best = probes.size() - 1;
+          }
+        }
       }
     }
-    result.pose.dof[d] = best_value;
-    result.score = best_score;
+    result.pose = std::move(probe_poses[best]);
+    result.score = probes[best].second;
   }
   return result;
 }

@@ -115,6 +115,12 @@ struct PatternOptions {
   bool accelerate = true;
 };
 
+struct SingleOptions {
+  // After the DoF, also step along the isolated move of each DoF that has
+  // one (moves.h), with the same probes and parabola.
+  bool isolated = false;
+};
+
 // Multi-parameter downhill stepping: every iteration scores the current
 // pose and the pattern around it (+-step on each DoF, optionally the pairs)
 // in one batch, moves to the best if it improves, else shrinks the step.
@@ -124,12 +130,15 @@ struct PatternOptions {
 SearchResult PatternSearch(Objective& objective, const SearchProblem& problem, const body::Pose& start,
                            const PatternOptions& options);
 
-// Single-variable stepping, one DoF after another: probes +-step and
+// Single-variable stepping, one direction after another (each DoF, then
+// with options.isolated each DoF's isolated move): probes +-step and
 // +-2 step in one batch, keeps stepping while the best is the outermost
 // probe, then fits a parabola through the best probe and its two
 // neighbours and scores its vertex (kept only when it is better). Skipped
-// for non-convex or degenerate triples. Values are clamped into the limits.
-SearchResult SingleVariableSearch(Objective& objective, const SearchProblem& problem, const body::Pose& start);
+// for non-convex or degenerate triples. Values are clamped into the limits
+// (isolated moves that would leave them are not probed).
+SearchResult SingleVariableSearch(Objective& objective, const SearchProblem& problem, const body::Pose& start,
+                                  const SingleOptions& options = {});
 
 // Vertex abscissa of the parabola through (x[i], f[i]), i = 0..2, with
 // x0 < x1 < x2 and f1 <= min(f0, f2); nullopt when the triple is not

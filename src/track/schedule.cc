@@ -60,7 +60,7 @@ Round ParseRound(const Fields& f, const Round& fallback) {
 
 // Stage with its DoF not yet filtered by `free`.
 Stage ParseStage(const Fields& f, const body::BodyModel& model) {
-  f.CheckKeys({"name", "dofs", "segments", "step_m", "step_deg", "pairs"});
+  f.CheckKeys({"name", "dofs", "segments", "step_m", "step_deg", "pairs", "isolated", "scan", "scan_step_deg", "scan_range_deg"});
   Stage s;
   s.name = f.String("name").value_or("");
   const auto dofs = f.Strings("dofs");  // may be empty: a stage that only adds segments
@@ -75,6 +75,15 @@ Stage ParseStage(const Fields& f, const body::BodyModel& model) {
   s.step_m = f.Positive("step_m", s.step_m);
   s.step_deg = f.Positive("step_deg", s.step_deg);
   s.pairs = f.Bool("pairs").value_or(false);
+  s.isolated = f.Bool("isolated").value_or(false);
+  const auto scan = f.Strings("scan").value_or(std::vector<std::string>{});
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const int seg = model.FindSegment(scan[i]);
+    if (seg <= 0) f.Fail("scan[" + std::to_string(i) + "]", "unknown segment (or the root) '" + scan[i] + "'");
+    s.scan.push_back(seg);
+  }
+  s.scan_step_deg = f.Positive("scan_step_deg", s.scan_step_deg);
+  s.scan_range_deg = f.NonNegative("scan_range_deg", s.scan_range_deg);
   return s;
 }
 
@@ -106,16 +115,19 @@ Schedule DefaultSchedule(const body::BodyModel& model) {
     std::vector<const char*> segments;      // rendered from this stage on
     std::vector<const char*> dof_segments;  // segments whose joints it optimises
     bool root, pairs, all = false;
+    std::vector<const char*> scan = {};  // segments whose joints the first round scans
   };
   const std::vector<Def> defs = {
       {"root", {"pelvis", "abdomen", "thorax"}, {}, true, true},
       {"spine", {}, {"abdomen", "thorax"}, false, false},
       {"arms", {"l_clavicle", "r_clavicle", "l_upper_arm", "r_upper_arm", "l_forearm", "r_forearm"},
-       {"l_clavicle", "r_clavicle", "l_upper_arm", "r_upper_arm", "l_forearm", "r_forearm"}, false, false},
-      {"legs", {"l_thigh", "r_thigh", "l_shank", "r_shank"}, {"l_thigh", "r_thigh", "l_shank", "r_shank"}, false, false},
-      {"head", {"head"}, {"head"}, false, false},
-      {"hands", {"l_hand", "r_hand"}, {"l_hand", "r_hand"}, false, false},
-      {"feet", {"l_foot", "r_foot"}, {"l_foot", "r_foot"}, false, false},
+       {"l_clavicle", "r_clavicle", "l_upper_arm", "r_upper_arm", "l_forearm", "r_forearm"}, false, false, false,
+       {"l_upper_arm", "r_upper_arm", "l_forearm", "r_forearm"}},
+      {"legs", {"l_thigh", "r_thigh", "l_shank", "r_shank"}, {"l_thigh", "r_thigh", "l_shank", "r_shank"}, false, false,
+       false, {"l_thigh", "r_thigh", "l_shank", "r_shank"}},
+      {"head", {"head"}, {"head"}, false, false, false, {"head"}},
+      {"hands", {"l_hand", "r_hand"}, {"l_hand", "r_hand"}, false, false, false, {"l_hand", "r_hand"}},
+      {"feet", {"l_foot", "r_foot"}, {"l_foot", "r_foot"}, false, false, false, {"l_foot", "r_foot"}},
       {"body", {}, {}, false, false, true},
   };
   Schedule sched;
@@ -124,6 +136,8 @@ Schedule DefaultSchedule(const body::BodyModel& model) {
     Stage st;
     st.name = def.name;
     st.pairs = def.pairs;
+    st.isolated = def.all;
+    for (const char* seg : def.scan) st.scan.push_back(SegmentOrThrow(model, seg));
     if (def.root) st.dofs = {0, 1, 2, 3, 4, 5};
     if (def.all)
       for (int d = 0; d < model.DofCount(); ++d) st.dofs.push_back(d);
@@ -192,12 +206,18 @@ std::string FormatSchedule(const Schedule& schedule, const body::BodyModel& mode
     toml::array dofs, segments;
     for (int d : st.dofs) dofs.push_back(dof_names.at(static_cast<std::size_t>(d)));
     for (int seg : st.segments) segments.push_back(model.segments.at(static_cast<std::size_t>(seg)).name);
+    toml::array scan;
+    for (int seg : st.scan) scan.push_back(model.segments.at(static_cast<std::size_t>(seg)).name);
     stages.push_back(toml::table{{"name", st.name},
                                  {"dofs", dofs},
                                  {"segments", segments},
                                  {"step_m", st.step_m},
                                  {"step_deg", st.step_deg},
-                                 {"pairs", st.pairs}});
+                                 {"pairs", st.pairs},
+                                 {"isolated", st.isolated},
+                                 {"scan", scan},
+                                 {"scan_step_deg", st.scan_step_deg},
+                                 {"scan_range_deg", st.scan_range_deg}});
   }
   out.insert("stage", stages);
   std::ostringstream os;

@@ -35,6 +35,12 @@
 //   step_m = 0.04
 //   step_deg = 8.0
 //   pairs = true          # pattern search also tries (+-, +-) on each pair
+//   isolated = false      # single rounds also move each segment alone (its
+//                         # children keep their world orientation; moves.h)
+//   scan = ["l_upper_arm"]  # first round: grid over these segments' joint
+//                         # flexion x abduction before the search
+//   scan_step_deg = 10.0
+//   scan_range_deg = 180.0
 //
 // Errors are InputError naming the file and the key, e.g.
 //   "session.toml: track.stage[2].dofs[1]: unknown DoF or joint 'l_shoulda'".
@@ -59,6 +65,22 @@ struct Stage {
   double step_m = 0.04;       // start step of root_x/y/z, metres (> 0)
   double step_deg = 8.0;      // start step of every angle, degrees (> 0)
   bool pairs = false;         // pattern search: also the 4 diagonal moves of each DoF pair
+  // Single-variable rounds also step along each DoF's isolated move (the
+  // segment alone, its children keeping their world orientation; track/moves.h).
+  bool isolated = false;
+  // First round only, before the search: for each of these segments, a grid
+  // over its joint's flexion x abduction around the start (scan_step_deg
+  // apart, up to scan_range_deg away, within the limits) in one batch,
+  // keeping the best (track/moves.h JointGrid). Finds a limb the prediction
+  // put tens of degrees off. A smaller range keeps it from jumping to another
+  // angle set for nearly the same limb direction (an arm overhead is flexion
+  // 170 or abduction 170, told apart only by the rotation about its long
+  // axis); on the three synthetic motions the full range gave the smaller
+  // joint-centre errors (README). Joints whose flexion or abduction is not among
+  // the stage's free DoF are not scanned.
+  std::vector<int> scan;
+  double scan_step_deg = 10.0;   // degrees (> 0)
+  double scan_range_deg = 180.0;  // degrees (>= 0); 180 covers every joint's limits
 };
 
 struct Round {

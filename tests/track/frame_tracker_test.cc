@@ -82,7 +82,8 @@ TEST_CASE("a synthetic sequence is tracked from a perturbed start (CPU twin, bac
     CHECK(body::LimitViolations(model, r.pose).empty());
     // Stages without free DoF are skipped: root, arms, legs, body per round.
     CHECK(r.stages.size() == 4 * schedule.rounds.size());
-    long evals = 1;  // the final score
+    // The frame's score (level 0, all segments) of the start and after each round.
+    long evals = 1 + static_cast<long>(schedule.rounds.size());
     for (const StageTiming& t : r.stages) evals += t.evaluations;
     CHECK(evals == r.evaluations);
   }
@@ -212,7 +213,7 @@ TEST_CASE("one engine call per pattern: evaluations and calls are counted as the
   // plus up to 2 acceleration candidates), so calls << candidates.
   CHECK(r.stages[0].evaluations >= 72 * r.stages[0].score_calls);
   CHECK(r.stages[0].evaluations <= 75 * r.stages[0].score_calls);
-  CHECK(r.score_calls == r.stages[0].score_calls + 1);
+  CHECK(r.score_calls == r.stages[0].score_calls + 2);  // + the frame score before and after the round
 }
 
 TEST_CASE("frame tracker error paths") {
@@ -274,6 +275,7 @@ TEST_CASE("DoF the schedule holds fixed stay at the start pose") {
   cpu.SetImages(seq.Images(0));
   Schedule schedule = DefaultSchedule(model);
   schedule.rounds.resize(1);
+  schedule.rounds[0].level = 0;  // judged at the level it searches (a round that worsens level 0 is undone)
   const int twist = body::FindDof(model, "root_twist"), knee = body::FindDof(model, "l_knee_flexion");
   schedule.free[static_cast<std::size_t>(twist)] = false;
   schedule.free[static_cast<std::size_t>(knee)] = false;
@@ -282,6 +284,64 @@ TEST_CASE("DoF the schedule holds fixed stay at the start pose") {
   CHECK(r.pose.dof[static_cast<std::size_t>(twist)] == start.dof[static_cast<std::size_t>(twist)]);
   CHECK(r.pose.dof[static_cast<std::size_t>(knee)] == start.dof[static_cast<std::size_t>(knee)]);
   CHECK(r.pose.dof != start.dof);  // the other DoF did move
+}
+
+}  // namespace
+}  // namespace ellitrack::track
+
+namespace ellitrack::track {
+namespace {
+
+TEST_CASE("a frame started at the truth ends with a frame score no worse than the truth's") {
+  const body::BodyModel& model = AdultModel();
+  const testing::SyntheticSequence seq = MakeSequence(1, 160, 120);
+  engine::CpuEngine cpu;
+  cpu.SetScene(seq.views, seq.lighting);
+  cpu.SetImages(seq.Images(0));
+  TrackOptions options;
+  options.score.weights.background = true;
+  const Schedule schedule = DefaultSchedule(model);
+  const FrameResult r = TrackFrame(cpu, model, schedule, seq.truth[0], options);
+  EngineObjective objective(cpu, model, options.score);
+  const std::uint64_t all = schedule.RenderedSegments(schedule.rounds.size(), 0);
+  const body::Pose truth[] = {seq.truth[0]};
+  CHECK(r.score <= objective.Evaluate(truth, all, 0)[0]);
+  const body::Pose final_pose[] = {r.pose};  // r.score is the final pose's frame score
+  CHECK(objective.Evaluate(final_pose, all, 0)[0] == r.score);
+}
+
+// The arms stage alone for the left shoulder's flexion and abduction, the
+// start's abduction 70 degrees off (the torso is rendered by the root stage,
+// which has nothing to fit). Returns the abduction error (deg).
+double ArmError(bool scan) {
+  const body::BodyModel& model = AdultModel();
+  const testing::SyntheticSequence seq = MakeSequence(1, 160, 120);
+  engine::CpuEngine cpu;
+  cpu.SetScene(seq.views, seq.lighting);
+  cpu.SetImages(seq.Images(0));
+  TrackOptions options;
+  options.score.weights.background = true;
+  const int abduction = body::FindDof(model, "l_shoulder_abduction");
+  body::Pose start = seq.truth[0];
+  start.dof[static_cast<std::size_t>(abduction)] += 70.0;
+  Schedule schedule = DefaultSchedule(model);
+  schedule.stages.resize(3);
+  schedule.rounds.resize(1);
+  for (Stage& st : schedule.stages) st.dofs.clear(), st.scan.clear();
+  schedule.stages[2].dofs = {abduction - 1, abduction};
+  if (scan) schedule.stages[2].scan = {model.FindSegment("l_upper_arm")};
+  const FrameResult r = TrackFrame(cpu, model, schedule, start, options);
+  return r.pose.dof[static_cast<std::size_t>(abduction)] - seq.truth[0].dof[static_cast<std::size_t>(abduction)];
+}
+
+TEST_CASE("the first round's joint scan finds an arm the start put 70 degrees off") {
+  const double with_scan = ArmError(true), without = ArmError(false);
+  INFO("abduction error with the scan " << with_scan << " deg, without " << without << " deg");
+  CHECK(std::abs(with_scan) <= 4.0);
+  // Without the scan the downhill search stays stuck (measured 64 deg): the
+  // case the scan is for.
+  CHECK(std::abs(without) > 20.0);
+  std::printf("arm 70 deg off: error with the scan %.2f deg, without %.2f deg\n", with_scan, without);
 }
 
 }  // namespace

@@ -172,3 +172,52 @@ TEST_CASE("engine objective: sum over views of Total, minus the uncovered cost p
 
 }  // namespace
 }  // namespace ellitrack::track
+
+namespace ellitrack::track {
+namespace {
+
+// f = (twist - 10)^2 + 100 (twist + lumbar_rotation)^2: the pelvis must turn
+// 10 deg while the abdomen above it stays put (at the zero pose the two DoF
+// turn about the same vertical axis): one isolated move of root_twist.
+class CoupledTwist final : public Objective {
+ public:
+  explicit CoupledTwist(const body::BodyModel& model)
+      : Objective(model), twist_(body::FindDof(model, "root_twist")), lumbar_(body::FindDof(model, "lumbar_rotation")) {}
+
+ protected:
+  std::vector<double> DoEvaluate(std::span<const body::Pose> poses, std::uint64_t, int, const body::Pose*) override {
+    std::vector<double> out;
+    for (const body::Pose& p : poses) {
+      const double t = p.dof[static_cast<std::size_t>(twist_)], l = p.dof[static_cast<std::size_t>(lumbar_)];
+      out.push_back((t - 10) * (t - 10) + 100 * (t + l) * (t + l));
+    }
+    return out;
+  }
+
+ private:
+  int twist_, lumbar_;
+};
+
+TEST_CASE("single-variable search with isolated moves follows a coupled valley the plain one cannot") {
+  const body::BodyModel& model = testing::AdultModel();
+  SearchProblem problem;
+  // root_twist, then the joints of the pelvis's children (an isolated move
+  // re-solves them): the lumbar joint and both hips.
+  problem.dofs = {body::FindDof(model, "root_twist")};
+  for (const char* joint : {"lumbar", "l_hip", "r_hip"})
+    for (const char* angle : {"_flexion", "_abduction", "_rotation"})
+      problem.dofs.push_back(body::FindDof(model, std::string(joint) + angle));
+  problem.steps.assign(problem.dofs.size(), 2.0);
+  const body::Pose start = body::ZeroPose(model);
+  CoupledTwist plain_objective(model), isolated_objective(model);
+  const SearchResult plain = SingleVariableSearch(plain_objective, problem, start);
+  const SearchResult isolated = SingleVariableSearch(isolated_objective, problem, start, SingleOptions{true});
+  const std::size_t twist = static_cast<std::size_t>(problem.dofs[0]);
+  INFO("twist: plain " << plain.pose.dof[twist] << ", isolated " << isolated.pose.dof[twist]);
+  CHECK(std::abs(isolated.pose.dof[twist] - 10.0) < 0.5);
+  CHECK(std::abs(plain.pose.dof[twist] - 10.0) > 5.0);
+  CHECK(isolated.score < plain.score);
+}
+
+}  // namespace
+}  // namespace ellitrack::track

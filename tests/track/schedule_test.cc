@@ -74,6 +74,10 @@ pairs = true
 [[stage]]
 dofs = ["l_wrist", "r_elbow"]
 segments = ["r_forearm"]
+isolated = true
+scan = ["r_forearm", "l_hand"]
+scan_step_deg = 15
+scan_range_deg = 45
 )", model, "s.toml");
   CHECK(s.max_evaluations == 500);
   REQUIRE(s.rounds.size() == 2);
@@ -92,6 +96,12 @@ segments = ["r_forearm"]
   CHECK(s.stages[0].step_deg == 4.0);
   CHECK(s.stages[0].pairs);
   CHECK(s.stages[1].name == "stage1");
+  CHECK_FALSE(s.stages[0].isolated);
+  CHECK(s.stages[0].scan.empty());
+  CHECK(s.stages[1].isolated);
+  CHECK(s.stages[1].scan == std::vector<int>{model.FindSegment("r_forearm"), model.FindSegment("l_hand")});
+  CHECK(s.stages[1].scan_step_deg == 15.0);
+  CHECK(s.stages[1].scan_range_deg == 45.0);
   const int elbow = body::FindDof(model, "r_elbow_flexion");
   CHECK(s.stages[1].dofs == std::vector<int>{elbow, elbow + 1, elbow + 2});  // l_wrist fixed
   CHECK_FALSE(s.free[static_cast<std::size_t>(body::FindDof(model, "l_wrist_rotation"))]);
@@ -128,6 +138,10 @@ TEST_CASE("schedule errors name the file and the key") {
   CHECK_THAT(error("[[stage]]\ndofs = [\"root\"]\nstep_m = -1\n"), Catch::Contains("stage[0].step_m: must be > 0"));
   CHECK_THAT(error("[[stage]]\nname = \"x\"\n"), Catch::Contains("stage[0].dofs: missing"));
   CHECK_THAT(error("[[stage]]\ndofs = [\"root\"]\nstepdeg = 2\n"), Catch::Contains("stage[0].stepdeg: unknown key"));
+  CHECK_THAT(error("[[stage]]\ndofs = [\"root\"]\nscan = [\"pelvis\"]\n"), Catch::Contains("stage[0].scan[0]"));
+  CHECK_THAT(error("[[stage]]\ndofs = [\"root\"]\nscan = [\"wing\"]\n"), Catch::Contains("wing"));
+  CHECK_THAT(error("[[stage]]\ndofs = [\"root\"]\nscan_step_deg = 0\n"), Catch::Contains("stage[0].scan_step_deg"));
+  CHECK_THAT(error("[[stage]]\ndofs = [\"root\"]\nscan_range_deg = -5\n"), Catch::Contains("stage[0].scan_range_deg"));
   CHECK_THAT(error("[[round]]\nlevel = 3\n"), Catch::Contains("round[0].level: must be 0, 1 or 2"));
   CHECK_THAT(error("[[round]]\nmethod = \"simplex\"\n"), Catch::Contains("round[0].method"));
   CHECK_THAT(error("[[round]]\nshrink = 1.5\n"), Catch::Contains("round[0].shrink"));
@@ -169,6 +183,10 @@ TEST_CASE("FormatSchedule writes what ParseScheduleText reads back") {
     CHECK(back.stages[k].step_m == s.stages[k].step_m);
     CHECK(back.stages[k].step_deg == s.stages[k].step_deg);
     CHECK(back.stages[k].pairs == s.stages[k].pairs);
+    CHECK(back.stages[k].isolated == s.stages[k].isolated);
+    CHECK(back.stages[k].scan == s.stages[k].scan);
+    CHECK(back.stages[k].scan_step_deg == s.stages[k].scan_step_deg);
+    CHECK(back.stages[k].scan_range_deg == s.stages[k].scan_range_deg);
   }
 }
 

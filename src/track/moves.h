@@ -1,0 +1,53 @@
+// Single-DoF moves of the searches' candidate patterns (metres / degrees,
+// body/model.h layout).
+//
+// A plain move changes one DoF: the segment it belongs to and every segment
+// below it in the chain move (a root twist turns the whole body). An
+// isolated move turns one segment alone: the DoF changes and the joints of
+// the segment's children are re-solved so that each child keeps its world
+// orientation (the children's joint centres follow the segment, their
+// orientations do not). Near a solution the two are the coupled directions
+// a plain single-DoF search cannot follow: e.g. the pelvis twisted by 2 deg
+// with the thorax right needs root_twist +2 and lumbar_rotation -2 at once,
+// which is one isolated move of root_twist.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "body/model.h"
+
+namespace ellitrack::track {
+
+class IsolatedMoves {
+ public:
+  // Borrows the model.
+  explicit IsolatedMoves(const body::BodyModel& model);
+
+  // Whether DoF `dof` has an isolated move that changes only DoF in `allowed`
+  // (per DoF, true = may change): a rotational DoF (not root_x/y/z) of a
+  // segment with children whose joint DoF are all allowed.
+  bool Applicable(int dof, const std::vector<bool>& allowed) const;
+
+  // `pose` with DoF `dof` changed by `delta` (degrees) and the children's
+  // joints re-solved (the solution nearest their current angles). nullopt
+  // when not applicable, or when the changed DoF or a re-solved child angle
+  // would leave its limits.
+  std::optional<body::Pose> Move(const body::Pose& pose, int dof, double delta) const;
+
+ private:
+  const body::BodyModel& model_;
+  std::vector<std::vector<int>> children_;
+  std::vector<body::Limits> limits_;
+};
+
+// The first-round joint scan (Stage::scan): `pose` with the first two
+// angles (flexion, abduction) of `segment`'s joint moved to every point of a
+// grid `step_deg` apart around their current values, up to
+// `half_range_deg` away (degrees), within the limits (the current pose is
+// the grid's centre and included); the joint's third angle and every other
+// DoF as in `pose`. Empty for the root, step <= 0 or a negative range.
+std::vector<body::Pose> JointGrid(const body::BodyModel& model, const body::Pose& pose, int segment, double step_deg,
+                                  double half_range_deg);
+
+}  // namespace ellitrack::track

@@ -1,0 +1,133 @@
+#include "track/moves.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <catch2/catch.hpp>
+
+#include "body/kinematics.h"
+#include "body/model_io.h"
+#include "body/rotation.h"
+
+namespace ellitrack::track {
+namespace {
+
+const body::BodyModel& Adult() {
+  static const body::BodyModel model =
+      body::LoadModel(std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
+  return model;
+}
+
+double AngleBetween(const glm::dmat3& a, const glm::dmat3& b) {
+  const glm::dmat3 r = glm::transpose(a) * b;
+  return std::acos(std::clamp((r[0][0] + r[1][1] + r[2][2] - 1.0) / 2.0, -1.0, 1.0));
+}
+
+// A pose well inside the limits, a few tens of degrees from zero everywhere.
+body::Pose RandomPose(const body::BodyModel& model, std::mt19937& rng) {
+  body::Pose p = body::ZeroPose(model);
+  const std::vector<body::Limits> limits = body::DofLimits(model);
+  for (std::size_t d = 3; d < p.dof.size(); ++d) {
+    const double mid = 0.5 * (limits[d].min + limits[d].max), half = 0.3 * (limits[d].max - limits[d].min);
+    p.dof[d] = std::uniform_real_distribution<double>(mid - half, mid + half)(rng);
+  }
+  p.dof[2] = 1.0;
+  return p;
+}
+
+TEST_CASE("an isolated move turns one segment: its children keep their world orientation") {
+  const body::BodyModel& model = Adult();
+  const IsolatedMoves moves(model);
+  const std::vector<bool> all(static_cast<std::size_t>(model.DofCount()), true);
+  const std::vector<std::vector<int>> children = body::ChildrenOf(model);
+  std::mt19937 rng(3);
+  int tried = 0;
+  for (int trial = 0; trial < 5; ++trial) {
+    const body::Pose pose = RandomPose(model, rng);
+    const std::vector<Rigid3> before = body::SegmentTransforms(model, pose);
+    for (int dof = 3; dof < model.DofCount(); ++dof) {
+      INFO("trial " << trial << " DoF " << body::DofNames(model)[static_cast<std::size_t>(dof)]);
+      const int seg = dof < body::kRootDofCount ? 0 : 1 + (dof - body::kRootDofCount) / body::kAnglesPerJoint;
+      CHECK(moves.Applicable(dof, all) == !children[static_cast<std::size_t>(seg)].empty());
+      const std::optional<body::Pose> moved = moves.Move(pose, dof, 2.0);
+      if (!moves.Applicable(dof, all)) {
+        CHECK_FALSE(moved);
+        continue;
+      }
+      if (!moved) continue;  // a re-solved child would leave its limits
+      ++tried;
+      CHECK(moved->dof[static_cast<std::size_t>(dof)] == Approx(pose.dof[static_cast<std::size_t>(dof)] + 2.0));
+      const std::vector<Rigid3> after = body::SegmentTransforms(model, *moved);
+      // The segment itself turned by 2 degrees ...
+      CHECK(AngleBetween(before[static_cast<std::size_t>(seg)].rotation, after[static_cast<std::size_t>(seg)].rotation) ==
+            Approx(body::Radians(2.0)).margin(1e-9));
+      // ... its children did not turn, and nothing outside its subtree moved.
+      for (int c : children[static_cast<std::size_t>(seg)])
+        CHECK(AngleBetween(before[static_cast<std::size_t>(c)].rotation, after[static_cast<std::size_t>(c)].rotation) <
+              1e-6);  // acos near 1: ~1e-8 of rounding
+      for (std::size_t d = 0; d < pose.dof.size(); ++d) {
+        const int owner = d < 6 ? 0 : 1 + static_cast<int>(d - 6) / 3;
+        const bool child = std::find(children[static_cast<std::size_t>(seg)].begin(),
+                                     children[static_cast<std::size_t>(seg)].end(),
+                                     owner) != children[static_cast<std::size_t>(seg)].end();
+        if (static_cast<int>(d) != dof && !child) CHECK(moved->dof[d] == pose.dof[d]);
+      }
+    }
+  }
+  CHECK(tried > 40);
+}
+
+TEST_CASE("isolated moves: not for translations, leaves or children the search may not change") {
+  const body::BodyModel& model = Adult();
+  const IsolatedMoves moves(model);
+  std::vector<bool> allowed(static_cast<std::size_t>(model.DofCount()), true);
+  const body::Pose zero = body::ZeroPose(model);
+  CHECK_FALSE(moves.Applicable(0, allowed));  // root_x
+  CHECK_FALSE(moves.Move(zero, 0, 0.01));
+  const int wrist = body::FindDof(model, "l_wrist_flexion");  // the hand has no children
+  CHECK_FALSE(moves.Applicable(wrist, allowed));
+  const int elbow = body::FindDof(model, "l_elbow_flexion");
+  CHECK(moves.Applicable(elbow, allowed));
+  allowed[static_cast<std::size_t>(wrist + 2)] = false;  // the hand's joint is not the search's
+  CHECK_FALSE(moves.Applicable(elbow, allowed));
+  // Leaving the moved DoF's limits: no move.
+  body::Pose at_limit = zero;
+  at_limit.dof[static_cast<std::size_t>(elbow)] = body::DofLimits(model)[static_cast<std::size_t>(elbow)].max;
+  CHECK_FALSE(moves.Move(at_limit, elbow, 1.0));
+}
+
+TEST_CASE("JointGrid: flexion x abduction around the pose, within the limits, the rest unchanged") {
+  const body::BodyModel& model = Adult();
+  body::Pose pose = body::ZeroPose(model);
+  const int seg = model.FindSegment("l_upper_arm");
+  const std::size_t first = static_cast<std::size_t>(body::JointDofIndex(seg));
+  pose.dof[first] = 10.0;
+  pose.dof[first + 1] = 20.0;
+  pose.dof[first + 2] = 5.0;
+  const std::vector<body::Limits> limits = body::DofLimits(model);
+  const std::vector<body::Pose> grid = JointGrid(model, pose, seg, 10.0, 30.0);
+  CHECK(grid.size() == 7 * 7);
+  bool has_centre = false;
+  for (const body::Pose& p : grid) {
+    for (std::size_t d = 0; d < p.dof.size(); ++d)
+      if (d != first && d != first + 1) CHECK(p.dof[d] == pose.dof[d]);
+    CHECK(std::abs(p.dof[first] - 10.0) <= 30.0);
+    CHECK(std::abs(p.dof[first + 1] - 20.0) <= 30.0);
+    CHECK(std::fmod(p.dof[first] - 10.0 + 100.0, 10.0) == Approx(0.0).margin(1e-9));
+    has_centre = has_centre || (p.dof[first] == 10.0 && p.dof[first + 1] == 20.0);
+  }
+  CHECK(has_centre);
+  // The whole range: clipped by the limits (abduction -30..180, flexion -60..180).
+  const std::vector<body::Pose> all = JointGrid(model, pose, seg, 10.0, 180.0);
+  for (const body::Pose& p : all) {
+    CHECK(limits[first].Contains(p.dof[first]));
+    CHECK(limits[first + 1].Contains(p.dof[first + 1]));
+  }
+  CHECK(all.size() == 25 * 22);  // flexion -60..180 from 10: 25 values; abduction -30..180 from 20: 22
+  CHECK(JointGrid(model, pose, 0, 10.0, 30.0).empty());   // the root has no joint
+  CHECK(JointGrid(model, pose, seg, 0.0, 30.0).empty());  // no step
+}
+
+}  // namespace
+}  // namespace ellitrack::track
