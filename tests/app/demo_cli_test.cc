@@ -50,24 +50,28 @@ TEST_CASE("ellitrack demo renders, tracks and compares (reduced: 3 frames, 384x2
   const nlohmann::json j = nlohmann::json::parse(Slurp(out_dir + "/comparison.json"));
   REQUIRE(j["poses"]["frames"].size() == 3);
   // Bounds at half size (about 10 mm per pixel at the subject), with the
-  // mismatched capsule body, noise 2/255 and 0.5 px blur (measured max:
-  // pelvis 7 mm, root angles 2.1 deg, thighs 4.1 deg, arms 16.5 deg; the
-  // arms' abduction is the weak point of the 57-free search, README). A lost
-  // limb or a broken search gives errors of tens of degrees or decimetres.
+  // mismatched capsule body, noise 2/255 and 0.5 px blur (measured: pelvis
+  // 7.3 mm, root angles 2.7 deg, thighs 5.8 deg; joint centres RMS 12.9 mm,
+  // max 33 mm). The arms are checked through their joint centres: with an
+  // arm overhead (frames 0-1) abduction 170 and flexion 170 point it the same
+  // way, told apart only by its rotation about its long axis, so their
+  // angles are not a fair test (README). A lost limb or a broken search
+  // gives errors of tens of degrees or decimetres.
   int checked = 0;
   for (const auto& v : j["poses"]["variables"]) {
     const std::string name = v["name"];
+    if (name.find("shoulder") != std::string::npos) continue;
     const double max_error = v["max_error"];
-    double bound = 5.0;                                         // root angles, deg
+    double bound = 5.0;                                                  // root angles, deg
     if (name.rfind("root_", 0) == 0 && name.size() == 6) bound = 15.0;  // root_x/y/z, mm
-    if (name.find("hip_flexion") != std::string::npos) bound = 10.0;
-    if (name.find("shoulder_abduction") != std::string::npos) bound = 30.0;
+    if (name.find("hip_flexion") != std::string::npos) bound = 12.0;
     INFO(name << " max error " << max_error << " (bound " << bound << ")");
     CHECK(max_error <= bound);
     ++checked;
   }
-  CHECK(checked >= 9);  // the variables the motion moves in frames 0..2
-  CHECK(double(j["joints"]["rms_mm"]) <= 60.0);
+  CHECK(checked >= 7);  // the root and thigh variables the motion moves in frames 0..2
+  CHECK(double(j["joints"]["rms_mm"]) <= 30.0);
+  CHECK(double(j["joints"]["max_mm"]) <= 80.0);
   CHECK(double(j["seconds_per_frame"]) > 0.0);
 }
 

@@ -292,14 +292,24 @@ TEST_CASE("DoF the schedule holds fixed stay at the start pose") {
 namespace ellitrack::track {
 namespace {
 
+// One frame of MakeSequence(1, 160, 120) on the CPU twin, images set.
+struct OneFrame {
+  testing::SyntheticSequence seq = MakeSequence(1, 160, 120);
+  engine::CpuEngine cpu;
+  TrackOptions options;
+  OneFrame() {
+    cpu.SetScene(seq.views, seq.lighting);
+    cpu.SetImages(seq.Images(0));
+    options.score.weights.background = true;
+  }
+};
+
 TEST_CASE("a frame started at the truth ends with a frame score no worse than the truth's") {
   const body::BodyModel& model = AdultModel();
-  const testing::SyntheticSequence seq = MakeSequence(1, 160, 120);
-  engine::CpuEngine cpu;
-  cpu.SetScene(seq.views, seq.lighting);
-  cpu.SetImages(seq.Images(0));
-  TrackOptions options;
-  options.score.weights.background = true;
+  OneFrame one;
+  const testing::SyntheticSequence& seq = one.seq;
+  engine::CpuEngine& cpu = one.cpu;
+  const TrackOptions& options = one.options;
   const Schedule schedule = DefaultSchedule(model);
   const FrameResult r = TrackFrame(cpu, model, schedule, seq.truth[0], options);
   EngineObjective objective(cpu, model, options.score);
@@ -315,12 +325,10 @@ TEST_CASE("a frame started at the truth ends with a frame score no worse than th
 // which has nothing to fit). Returns the abduction error (deg).
 double ArmError(bool scan) {
   const body::BodyModel& model = AdultModel();
-  const testing::SyntheticSequence seq = MakeSequence(1, 160, 120);
-  engine::CpuEngine cpu;
-  cpu.SetScene(seq.views, seq.lighting);
-  cpu.SetImages(seq.Images(0));
-  TrackOptions options;
-  options.score.weights.background = true;
+  OneFrame one;
+  const testing::SyntheticSequence& seq = one.seq;
+  engine::CpuEngine& cpu = one.cpu;
+  const TrackOptions& options = one.options;
   const int abduction = body::FindDof(model, "l_shoulder_abduction");
   body::Pose start = seq.truth[0];
   start.dof[static_cast<std::size_t>(abduction)] += 70.0;
