@@ -365,6 +365,35 @@ ReferenceSums ReferenceFromPartials(const PreparedBatch& prep, std::span<const s
   return ref;
 }
 
+std::vector<TileSums> CandidateTileSums(const PreparedBatch& prep, std::span<const std::uint32_t> partials,
+                                        int candidate) {
+  std::vector<TileSums> out;
+  const std::size_t V = static_cast<std::size_t>(prep.num_views);
+  for (std::size_t v = 0; v < V; ++v) {
+    const std::size_t cv = static_cast<std::size_t>(candidate) * V + v;
+    for (std::uint32_t t = prep.view_tile_begin[cv]; t < prep.view_tile_begin[cv + 1]; ++t) {
+      TileSums ts;
+      ts.view = static_cast<std::uint32_t>(v);
+      ts.grid = static_cast<std::uint32_t>(GridIndex(prep, v, prep.tiles[t]));
+      for (std::size_t j = 0; j < 5; ++j) ts.sums[j] = partials[t * 5 + j];
+      out.push_back(ts);
+    }
+  }
+  return out;
+}
+
+ReferenceSums WithTiles(const ReferenceSums& reference, std::span<const TileSums> tiles) {
+  ReferenceSums out = reference;
+  for (const TileSums& ts : tiles) {
+    Sums& g = out.grid.at(ts.view).at(ts.grid);
+    for (std::size_t j = 0; j < 5; ++j) {
+      out.totals[ts.view][j] += ts.sums[j] - g[j];
+      g[j] = ts.sums[j];
+    }
+  }
+  return out;
+}
+
 std::vector<ViewScore> ReducePartials(const PreparedBatch& prep, std::span<const std::uint32_t> partials,
                                       const ReferenceSums* reference) {
   const std::size_t NV = prep.view_tile_begin.size() - 1;

@@ -108,6 +108,20 @@ struct ReferenceSums {
 // The reference's sums from a batch whose candidate 0 was ray-cast.
 ReferenceSums ReferenceFromPartials(const PreparedBatch& prep, std::span<const std::uint32_t> partials);
 
+// The tiles one candidate of an incremental batch carried: view, index in
+// that view's tile grid, and its 5 sums there.
+struct TileSums {
+  std::uint32_t view = 0, grid = 0;
+  ReferenceSums::Sums sums{};
+};
+std::vector<TileSums> CandidateTileSums(const PreparedBatch& prep, std::span<const std::uint32_t> partials,
+                                        int candidate);
+// The sums of that candidate as a reference: `reference` (the batch's) with
+// the candidate's tiles put in, the totals adjusted. Exact (integers), so a
+// candidate that becomes the next batch's reference need not be ray-cast
+// again.
+ReferenceSums WithTiles(const ReferenceSums& reference, std::span<const TileSums> tiles);
+
 // Per candidate-view totals from per-tile partial sums (5 per tile: rgb, norm,
 // bg_rgb, bg_norm, mask pixels), as reduce.comp computes them; for an
 // incremental batch, the reference's totals (`reference`, else from the

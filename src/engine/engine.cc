@@ -36,6 +36,8 @@ void Engine::SetScene(std::span<const View> views, const Lighting& lighting) {
   light_records_ = MakeLightRecords(lighting);
   images_.reset();
   reference_cache_ = {};
+  known_.clear();
+  known_tiles_ = 0;
   OnSceneChanged();
 }
 
@@ -54,27 +56,58 @@ void Engine::SetImages(std::shared_ptr<const FrameImages> images) {
   }
   images_ = std::move(images);
   reference_cache_ = {};
+  known_.clear();
+  known_tiles_ = 0;
   OnImagesChanged();
 }
 
-bool Engine::ReferenceCached(const Batch& batch) const {
+namespace {
+
+// Bound on the candidate tiles kept for promotion (5 sums of 8 bytes each:
+// about 45 MB).
+constexpr std::size_t kMaxKnownTiles = 1u << 20;
+
+}  // namespace
+
+bool Engine::ReferenceCached(const Batch& batch) {
   if (!batch.incremental || !reference_cache_.valid || batch.num_candidates < 2) return false;
+  if (reference_cache_.level != batch.level || reference_cache_.active_segments != batch.active_segments) return false;
   const std::size_t per = batch.ellipsoids.size() / static_cast<std::size_t>(batch.num_candidates);
-  const auto& cached = reference_cache_.ellipsoids;
-  return reference_cache_.level == batch.level && reference_cache_.active_segments == batch.active_segments &&
-         cached.size() == per && std::equal(cached.begin(), cached.end(), batch.ellipsoids.begin());
+  const std::span<const Ellipsoid> reference = batch.ellipsoids.first(per);
+  auto same = [&](const std::vector<Ellipsoid>& e) {
+    return e.size() == per && std::equal(e.begin(), e.end(), reference.begin());
+  };
+  if (same(reference_cache_.ellipsoids)) return true;
+  for (KnownCandidate& k : known_) {
+    if (!same(k.ellipsoids)) continue;
+    reference_cache_.sums = WithTiles(reference_cache_.sums, k.tiles);
+    reference_cache_.ellipsoids = std::move(k.ellipsoids);
+    known_.clear();
+    known_tiles_ = 0;
+    return true;
+  }
+  return false;
 }
 
 std::vector<ViewScore> Engine::FinishScore(const Batch& batch, const PreparedBatch& prep,
                                            std::span<const std::uint32_t> partials) {
   if (!prep.incremental) return ReducePartials(prep, partials);
+  const std::size_t per = static_cast<std::size_t>(prep.per_candidate);
   if (!prep.reference_cached) {
-    const std::size_t per = static_cast<std::size_t>(prep.per_candidate);
     reference_cache_.valid = true;
     reference_cache_.ellipsoids.assign(batch.ellipsoids.begin(), batch.ellipsoids.begin() + static_cast<std::ptrdiff_t>(per));
     reference_cache_.active_segments = batch.active_segments;
     reference_cache_.level = batch.level;
     reference_cache_.sums = ReferenceFromPartials(prep, partials);
+    known_.clear();
+    known_tiles_ = 0;
+  }
+  for (int c = 1; c < prep.num_candidates; ++c) {
+    std::vector<TileSums> tiles = CandidateTileSums(prep, partials, c);
+    if (known_tiles_ + tiles.size() > kMaxKnownTiles) break;
+    known_tiles_ += tiles.size();
+    const auto first = batch.ellipsoids.begin() + static_cast<std::ptrdiff_t>(per * static_cast<std::size_t>(c));
+    known_.push_back({std::vector<Ellipsoid>(first, first + static_cast<std::ptrdiff_t>(per)), std::move(tiles)});
   }
   return ReducePartials(prep, partials, &reference_cache_.sums);
 }

@@ -44,11 +44,14 @@ class Engine {
   virtual void OnImagesChanged() {}
   // Throws unless images are set and have `level`.
   void CheckLevel(int level) const;
-  // Incremental batches: whether the reference (candidate 0) equals the last
-  // one scored at this level with these segments and images, so its sums
-  // can be reused; and the per-candidate-view totals from the tile partials
-  // (storing a newly computed reference). Exact either way.
-  bool ReferenceCached(const Batch& batch) const;
+  // Incremental batches: whether the reference (candidate 0) has known sums
+  // at this level with these segments and images, so it need not be
+  // ray-cast: it equals the last reference, or a candidate scored against
+  // that reference since it was set (a search moving to its best candidate;
+  // the candidate's sums are then made the reference's); and the
+  // per-candidate-view totals from the tile partials (storing a newly
+  // computed reference and the candidates' tiles). Exact either way.
+  bool ReferenceCached(const Batch& batch);
   std::vector<ViewScore> FinishScore(const Batch& batch, const PreparedBatch& prep,
                                      std::span<const std::uint32_t> partials);
   // RenderViews' shared start: checks the level (images are optional) and
@@ -75,7 +78,14 @@ class Engine {
     int level = -1;
     ReferenceSums sums;
   };
+  // A candidate scored against the cached reference, with the tiles it carried.
+  struct KnownCandidate {
+    std::vector<Ellipsoid> ellipsoids;
+    std::vector<TileSums> tiles;
+  };
   ReferenceCache reference_cache_;  // cleared by SetScene and SetImages
+  std::vector<KnownCandidate> known_;  // relative to reference_cache_; cleared with it
+  std::size_t known_tiles_ = 0;        // tiles held in known_ (bounded)
 };
 
 }  // namespace ellitrack::engine

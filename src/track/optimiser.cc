@@ -24,7 +24,7 @@ EngineObjective::EngineObjective(engine::Engine& engine, const body::BodyModel& 
 
 std::vector<double> EngineObjective::DoEvaluate(std::span<const body::Pose> poses, std::uint64_t segments,
                                                 int level, const body::Pose* reference) {
-  const bool incremental = options_.incremental && reference != nullptr && poses.size() >= 2;
+  const bool incremental = options_.incremental && reference != nullptr;
   std::vector<Ellipsoid> ellipsoids;
   if (incremental) ellipsoids = body::PoseEllipsoids(model(), *reference);
   for (const body::Pose& p : poses) {

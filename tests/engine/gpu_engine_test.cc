@@ -293,6 +293,24 @@ TEST_CASE("Incremental scoring is bit-identical to full scoring", "[engine][gpu]
     Batch some = incremental, some_full = full;
     some.active_segments = some_full.active_segments = 0b1011;
     REQUIRE(e->Score(some) == e->Score(some_full));
+    // A search moving to a candidate: the next batch's reference is one of
+    // the candidates just scored (the third, two segments moved). Its sums
+    // come from the reference's plus its tiles, not from ray-casting it:
+    // same scores as full scoring, fewer tests than with a fresh reference.
+    REQUIRE(e->Score(incremental) == a);
+    const std::size_t per = scene.truth.size();
+    std::vector<Ellipsoid> next(batch.begin() + 3 * per, batch.begin() + 4 * per);  // the new reference
+    next.insert(next.end(), batch.begin(), batch.end());  // and every earlier pose as candidates
+    Batch promoted{n + 1, next};
+    promoted.incremental = true;
+    Batch promoted_full = promoted;
+    promoted_full.incremental = false;
+    BatchStats sp, sfresh;
+    const auto got = e->Score(promoted, &sp);
+    REQUIRE(got == e->Score(promoted_full));
+    e->SetImages(Images(scene, true));  // forgets every cached sum
+    REQUIRE(e->Score(promoted, &sfresh) == got);
+    REQUIRE(sp.tests_performed < sfresh.tests_performed);
   }
   RequireNoValidationMessages();
 }
