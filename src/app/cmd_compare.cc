@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/commands.h"
+#include "core/error.h"
 #include "eval/compare.h"
 #include "io/result_csv.h"
 
@@ -32,16 +33,22 @@ void AddCompareCommand(CLI::App& app) {
   cmd->add_option("--vars", args->vars, "Variables (DoF names, or joint names for joints.csv), comma-separated "
                                         "(default: every one both files have)")
       ->delimiter(',');
-  cmd->add_flag("--varying", args->varying, "Only the variables that change in the reference (pose tables)");
+  CLI::Option* varying =
+      cmd->add_flag("--varying", args->varying, "Only the variables that change in the reference (pose tables)");
+  varying->excludes(cmd->get_option("--vars"));
   cmd->add_flag("--json", args->json, "Print the figures as JSON");
   cmd->callback([args] {
     if (eval::DetectTableKind(args->reference) == eval::TableKind::kJoints) {
+      if (args->varying) throw InputError(args->reference, "--varying", "applies to pose tables, not joints.csv");
       const eval::JointsComparison c = eval::CompareJointsFiles(args->tracked, args->reference, args->vars);
       std::cout << (args->json ? ToJson(c).dump(2) + "\n" : FormatTable(c));
       return;
     }
     std::vector<std::string> vars = args->vars;
-    if (args->varying && vars.empty()) vars = eval::VaryingVariables(io::ReadPoseCsv(args->reference));
+    if (args->varying) {
+      vars = eval::VaryingVariables(io::ReadPoseCsv(args->reference));
+      if (vars.empty()) throw InputError(args->reference, "--varying", "no variable changes over the frames");
+    }
     const eval::PoseComparison c = eval::ComparePoseFiles(args->tracked, args->reference, vars);
     std::cout << (args->json ? ToJson(c).dump(2) + "\n" : FormatTable(c));
   });

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <functional>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -80,12 +81,8 @@ void Run(const DemoArgs& a) {
                 fs::path(motion.file).filename().c_str(), scene_file.c_str(), scene.cameras.size(),
                 scene.cameras.empty() ? 0 : scene.cameras[0].width, scene.cameras.empty() ? 0 : scene.cameras[0].height,
                 a.noise, a.blur, so.out_dir.c_str());
-  const synth::SynthResult sr = synth::WriteSynthSequence(scene, model, motion, so, [&](int done, int total) {
-    if (!show) return;
-    std::fprintf(stderr, "\rsynth: %d/%d frames ", done, total);
-    if (done == total) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  });
+  const synth::SynthResult sr =
+      synth::WriteSynthSequence(scene, model, motion, so, show ? PrintSynthProgress : std::function<void(int, int)>());
 
   // 2. Track it, as `ellitrack track DIR/synth/session.toml` would.
   const track::Session session = track::LoadSession(sr.session_file, DefaultModelPath());
@@ -101,8 +98,9 @@ void Run(const DemoArgs& a) {
   // 3. Compare with the truth.
   const std::string tracked = ro.out_dir + "/pose.csv", truth = so.out_dir + "/truth.csv";
   const io::PoseTable truth_table = io::ReadPoseCsv(truth);
-  const eval::PoseComparison pc = eval::ComparePoses(io::ReadPoseCsv(tracked), truth_table,
-                                                     eval::VaryingVariables(truth_table), tracked, truth);
+  const std::vector<std::string> moved = eval::VaryingVariables(truth_table);
+  if (moved.empty()) throw InputError(truth, "", "no variable changes over the frames (pick more than one frame)");
+  const eval::PoseComparison pc = eval::ComparePoses(io::ReadPoseCsv(tracked), truth_table, moved, tracked, truth);
   const eval::JointsComparison jc = eval::CompareJointsFiles(ro.out_dir + "/joints.csv", so.out_dir + "/joints.csv");
   const double s_per_frame = run.frames > 0 ? run.wall_s / run.frames : 0.0;
   bool met = true;
@@ -118,7 +116,12 @@ void Run(const DemoArgs& a) {
   j["goals"] = {{"rms_mm", kGoalRmsMm}, {"rms_deg", kGoalRmsDeg}, {"max_mm", kGoalMaxMm}, {"max_deg", kGoalMaxDeg},
                 {"met", met}};
   const std::string json_file = out + "/comparison.json";
-  std::ofstream(json_file) << j.dump(2) << "\n";
+  {
+    std::ofstream json(json_file);
+    json << j.dump(2) << "\n";
+    json.close();
+    if (!json) throw InputError(json_file, "", "cannot write file");
+  }
   if (a.quiet) return;
   std::printf("\n%s\n%s\n", eval::FormatTable(pc).c_str(), eval::FormatTable(jc).c_str());
   std::printf("time: %.2f s per frame (%d frames, %s)\n", s_per_frame, run.frames, run.device.c_str());

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -58,12 +59,8 @@ void Run(const SynthArgs& a) {
   options.body.perturbation = a.perturb;
   options.body.seed = a.seed;
   const bool show = !a.quiet && isatty(STDERR_FILENO);
-  const synth::SynthResult r = synth::WriteSynthSequence(scene, model, motion, options, [&](int done, int total) {
-    if (!show) return;
-    std::fprintf(stderr, "\rsynth: %d/%d frames ", done, total);
-    if (done == total) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  });
+  const synth::SynthResult r = synth::WriteSynthSequence(scene, model, motion, options,
+                                                         show ? PrintSynthProgress : std::function<void(int, int)>());
   if (!a.quiet)
     std::printf("wrote %d frames of %zu cameras at %g frames/s to %s; track with: ellitrack track %s\n", r.frames,
                 scene.cameras.size(), r.fps, a.out.c_str(), r.session_file.c_str());

@@ -31,6 +31,12 @@ std::string DefaultModelPath() { return AssetPath("models/adult.toml"); }
 
 void PrintWarning(const std::string& line) { std::fprintf(stderr, "ellitrack: warning: %s\n", line.c_str()); }
 
+void PrintSynthProgress(int done, int total) {
+  std::fprintf(stderr, "\rsynth: %d/%d frames ", done, total);
+  if (done == total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
 void PrintProgress(const track::Progress& p) {
   const double rate = p.elapsed_s > 0 ? p.done / p.elapsed_s : 0.0;
   const int eta = rate > 0 ? static_cast<int>((p.total - p.done) / rate + 0.5) : 0;

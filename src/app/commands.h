@@ -35,6 +35,8 @@ struct ExitCode {
 
 // A one-line progress bar on stderr (frames done, fields/s, ETA).
 void PrintProgress(const track::Progress& p);
+// "synth: done/total frames" on stderr, one line rewritten.
+void PrintSynthProgress(int done, int total);
 
 // "ellitrack: warning: <line>" on stderr.
 void PrintWarning(const std::string& line);

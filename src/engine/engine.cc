@@ -35,9 +35,7 @@ void Engine::SetScene(std::span<const View> views, const Lighting& lighting) {
   lighting_ = lighting;
   light_records_ = MakeLightRecords(lighting);
   images_.reset();
-  reference_cache_ = {};
-  known_.clear();
-  known_tiles_ = 0;
+  ResetReferenceCache();
   OnSceneChanged();
 }
 
@@ -55,19 +53,31 @@ void Engine::SetImages(std::shared_ptr<const FrameImages> images) {
                             std::to_string(views_[static_cast<std::size_t>(v)].height));
   }
   images_ = std::move(images);
-  reference_cache_ = {};
-  known_.clear();
-  known_tiles_ = 0;
+  ResetReferenceCache();
   OnImagesChanged();
 }
 
 namespace {
 
-// Bound on the candidate tiles kept for promotion (5 sums of 8 bytes each:
-// about 45 MB).
-constexpr std::size_t kMaxKnownTiles = 1u << 20;
+// Bound on the memory of the candidates kept for promotion (their
+// ellipsoids and tiles); the oldest are dropped first.
+constexpr std::size_t kMaxKnownBytes = std::size_t{64} << 20;
+
+std::size_t Bytes(const std::vector<Ellipsoid>& e, const std::vector<TileSums>& t) {
+  return e.size() * sizeof(Ellipsoid) + t.size() * sizeof(TileSums);
+}
 
 }  // namespace
+
+void Engine::ResetReferenceCache() {
+  reference_cache_ = {};
+  ForgetKnown();
+}
+
+void Engine::ForgetKnown() {
+  known_.clear();
+  known_bytes_ = 0;
+}
 
 bool Engine::ReferenceCached(const Batch& batch) {
   if (!batch.incremental || !reference_cache_.valid || batch.num_candidates < 2) return false;
@@ -82,8 +92,7 @@ bool Engine::ReferenceCached(const Batch& batch) {
     if (!same(k.ellipsoids)) continue;
     reference_cache_.sums = WithTiles(reference_cache_.sums, k.tiles);
     reference_cache_.ellipsoids = std::move(k.ellipsoids);
-    known_.clear();
-    known_tiles_ = 0;
+    ForgetKnown();
     return true;
   }
   return false;
@@ -99,15 +108,18 @@ std::vector<ViewScore> Engine::FinishScore(const Batch& batch, const PreparedBat
     reference_cache_.active_segments = batch.active_segments;
     reference_cache_.level = batch.level;
     reference_cache_.sums = ReferenceFromPartials(prep, partials);
-    known_.clear();
-    known_tiles_ = 0;
+    ForgetKnown();
   }
   for (int c = 1; c < prep.num_candidates; ++c) {
-    std::vector<TileSums> tiles = CandidateTileSums(prep, partials, c);
-    if (known_tiles_ + tiles.size() > kMaxKnownTiles) break;
-    known_tiles_ += tiles.size();
     const auto first = batch.ellipsoids.begin() + static_cast<std::ptrdiff_t>(per * static_cast<std::size_t>(c));
-    known_.push_back({std::vector<Ellipsoid>(first, first + static_cast<std::ptrdiff_t>(per)), std::move(tiles)});
+    KnownCandidate k{std::vector<Ellipsoid>(first, first + static_cast<std::ptrdiff_t>(per)),
+                     CandidateTileSums(prep, partials, c)};
+    known_bytes_ += Bytes(k.ellipsoids, k.tiles);
+    known_.push_back(std::move(k));
+  }
+  while (known_bytes_ > kMaxKnownBytes && !known_.empty()) {
+    known_bytes_ -= Bytes(known_.front().ellipsoids, known_.front().tiles);
+    known_.pop_front();
   }
   return ReducePartials(prep, partials, &reference_cache_.sums);
 }

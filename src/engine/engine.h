@@ -5,6 +5,7 @@
 // once per frame, then any number of Score() batches and RenderViews().
 #pragma once
 
+#include <deque>
 #include <memory>
 #include <span>
 #include <string>
@@ -83,9 +84,11 @@ class Engine {
     std::vector<Ellipsoid> ellipsoids;
     std::vector<TileSums> tiles;
   };
-  ReferenceCache reference_cache_;  // cleared by SetScene and SetImages
-  std::vector<KnownCandidate> known_;  // relative to reference_cache_; cleared with it
-  std::size_t known_tiles_ = 0;        // tiles held in known_ (bounded)
+  void ResetReferenceCache();  // the reference and the known candidates
+  void ForgetKnown();          // the known candidates only
+  ReferenceCache reference_cache_;    // cleared by SetScene and SetImages
+  std::deque<KnownCandidate> known_;  // relative to reference_cache_, oldest first; cleared with it
+  std::size_t known_bytes_ = 0;       // memory held by known_ (bounded in engine.cc)
 };
 
 }  // namespace ellitrack::engine

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <utility>
 
 #include "core/error.h"
@@ -27,7 +28,13 @@ template <typename Row>
 FrameMatch MatchFrames(const std::vector<Row>& tracked, const std::vector<Row>& reference,
                        const std::string& tracked_file, const std::string& reference_file) {
   std::map<int, std::size_t> ref_index;
-  for (std::size_t i = 0; i < reference.size(); ++i) ref_index.emplace(reference[i].frame, i);
+  for (std::size_t i = 0; i < reference.size(); ++i)
+    if (!ref_index.emplace(reference[i].frame, i).second)
+      throw InputError(reference_file, "frame", "frame " + std::to_string(reference[i].frame) + " appears twice");
+  std::set<int> tracked_frames;
+  for (const Row& r : tracked)
+    if (!tracked_frames.insert(r.frame).second)
+      throw InputError(tracked_file, "frame", "frame " + std::to_string(r.frame) + " appears twice");
   FrameMatch m;
   for (std::size_t i = 0; i < tracked.size(); ++i) {
     const auto it = ref_index.find(tracked[i].frame);
@@ -38,7 +45,7 @@ FrameMatch MatchFrames(const std::vector<Row>& tracked, const std::vector<Row>& 
     m.rows.emplace_back(i, it->second);
     m.frames.push_back(tracked[i].frame);
   }
-  // Frame numbers are strictly increasing in files; sort anyway for tables built in memory.
+  // Frame numbers are unique (checked above) and increasing in files; sort anyway for tables built in memory.
   std::vector<std::size_t> order(m.rows.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return m.frames[a] < m.frames[b]; });

@@ -64,6 +64,7 @@ Background ParseBackground(const Fields& f) {
   b.texture = f.NonNegative("texture", b.texture);
   if (b.texture > 1) f.Fail("texture", "must be in [0, 1]");
   b.texture_px = f.Positive("texture_px", b.texture_px);
+  if (b.texture_px > 4096) f.Fail("texture_px", "must be <= 4096 (pixels)");
   const std::optional<int> seed = f.Integer("seed");
   if (seed && *seed < 0) f.Fail("seed", "must be >= 0");
   b.seed = static_cast<std::uint32_t>(seed.value_or(static_cast<int>(b.seed)));

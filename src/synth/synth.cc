@@ -19,6 +19,7 @@
 #include "synth/background.h"
 #include "synth/target_render.h"
 #include "track/lighting_toml.h"
+#include "track/toml_fields.h"
 
 namespace ellitrack::synth {
 
@@ -32,12 +33,7 @@ std::string FramePath(const std::string& dir, const std::string& camera, int fra
   return (fs::path(dir) / camera / name).string();
 }
 
-// Shortest text that reads back to the same double.
-std::string Number(double v) {
-  char buf[40];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+std::string Number(double v) { return track::ShortestDouble(v); }
 
 void WriteDigitised(const std::string& path, const camera::Camera& cam, const std::vector<std::string>& names,
                     const std::vector<glm::dvec3>& centres, double noise_px, std::uint32_t seed) {
@@ -73,6 +69,7 @@ void WriteSession(const std::string& path, const Scene& scene, double fps, int f
     << "\n[output]\nfolder = \"track\"\n";
   std::ofstream out(path, std::ios::binary);
   out << t.str();
+  out.close();
   if (!out) throw InputError(path, "", "cannot write file");
 }
 
@@ -83,14 +80,24 @@ SynthResult WriteSynthSequence(const Scene& scene, const body::BodyModel& model,
   if (options.out_dir.empty()) throw InvalidArgument("synth: no output folder");
   if (!(options.digitise_noise_px >= 0) || !std::isfinite(options.digitise_noise_px))
     throw InvalidArgument("synth: --digitise-noise must be >= 0");
-  const io::FrameRange range = io::ParseFrameRange(options.frames, static_cast<int>(motion.poses.size()));
+  io::FrameRange range;
+  try {
+    range = io::ParseFrameRange(options.frames, static_cast<int>(motion.poses.size()));
+  } catch (const Error& e) {
+    throw InputError(motion.file, "--frames", e.what());
+  }
   const std::string& dir = options.out_dir;
   const camera::CameraSet cameras = SceneCameras(scene);
   const std::vector<engine::View> views = SceneViews(scene);
-  std::error_code ec;
-  for (const char* sub : {"background", "digitised"}) fs::create_directories(fs::path(dir) / sub, ec);
-  for (const SceneCamera& c : scene.cameras) fs::create_directories(fs::path(dir) / c.name, ec);
-  if (ec) throw InputError(dir, "", "cannot create the output folder: " + ec.message());
+  std::vector<std::string> folders = {"background", "digitised"};
+  for (const SceneCamera& c : scene.cameras) folders.push_back(c.name);
+  for (const std::string& sub : folders) {
+    std::error_code ec;
+    const fs::path folder = fs::path(dir) / sub;
+    fs::create_directories(folder, ec);
+    if (ec || !fs::is_directory(folder))
+      throw InputError(folder.string(), "", "cannot create the folder" + (ec ? ": " + ec.message() : std::string()));
+  }
 
   const TargetBody target = MakeTargetBody(model, options.body);
   const std::vector<std::string> dof_names = body::DofNames(model), point_names = body::PointNames(model);

@@ -30,12 +30,7 @@ bool ParseLighting(const Fields& f, engine::Lighting& lighting) {
 
 namespace {
 
-// Shortest text that reads back to the same double.
-std::string Exact(double v) {
-  char buf[40];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+std::string Exact(double v) { return ShortestDouble(v); }
 
 std::string Vec(const glm::dvec3& v) {
   std::string out = "[";

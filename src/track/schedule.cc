@@ -83,6 +83,7 @@ Stage ParseStage(const Fields& f, const body::BodyModel& model) {
     s.scan.push_back(seg);
   }
   s.scan_step_deg = f.Positive("scan_step_deg", s.scan_step_deg);
+  if (s.scan_step_deg < 0.5) f.Fail("scan_step_deg", "must be >= 0.5 (the grid is one batch)");
   s.scan_range_deg = f.NonNegative("scan_range_deg", s.scan_range_deg);
   return s;
 }

@@ -79,7 +79,7 @@ struct Stage {
   // joint-centre errors (README). Joints whose flexion or abduction is not among
   // the stage's free DoF are not scanned.
   std::vector<int> scan;
-  double scan_step_deg = 10.0;   // degrees (> 0)
+  double scan_step_deg = 10.0;   // degrees (>= 0.5: the grid is one batch)
   double scan_range_deg = 180.0;  // degrees (>= 0); 180 covers every joint's limits
 };
 

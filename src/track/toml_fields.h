@@ -2,6 +2,8 @@
 // errors are InputError "<file>: <path>.<key>: <what>". Borrows the table.
 #pragma once
 
+#include <charconv>
+#include <cmath>
 #include <optional>
 #include <set>
 #include <string>
@@ -13,6 +15,13 @@
 #include "core/error.h"
 
 namespace ellitrack::track {
+
+// Shortest text that reads back to the same double (for TOML we write).
+inline std::string ShortestDouble(double v) {
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
 
 // Typed access to one TOML table, errors naming "<file>: <path>.<key>".
 class Fields {
@@ -79,7 +88,8 @@ class Fields {
   std::optional<int> Integer(const std::string& key) const {
     const std::optional<double> v = Number(key);
     if (!v) return std::nullopt;
-    if (*v != static_cast<int>(*v)) Fail(key, "expected an integer");
+    if (!(*v >= -2147483648.0 && *v <= 2147483647.0) || *v != std::floor(*v))
+      Fail(key, "expected an integer (32-bit)");
     return static_cast<int>(*v);
   }
   glm::dvec3 Vec3(const std::string& key, glm::dvec3 fallback) const {

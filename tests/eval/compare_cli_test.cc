@@ -131,6 +131,22 @@ TEST_CASE("ellitrack compare fails with one line and exit code 1") {
     RequireOneLineError(Run(dir, "compare " + dir.File("late.csv") + " " + dir.File("ref.csv")),
                         "no frame in common");
   }
+  SECTION("a frame twice") {
+    std::ofstream(dir.File("twice.csv")) << "frame,time,root_z,score\n0,0,1,0\n0,0,1,0\n";
+    RequireOneLineError(Run(dir, "compare " + dir.File("twice.csv") + " " + dir.File("ref.csv")),
+                        "twice.csv: line 3 column 1 (frame): frame 0 does not follow frame 0");
+  }
+  SECTION("--varying with --vars, on joints, or with nothing varying") {
+    const Result both = Run(dir, "compare " + dir.File("pose.csv") + " " + dir.File("ref.csv") + " --varying --vars root_z");
+    CHECK(both.code != 0);
+    CHECK_THAT(both.err, Contains("excludes"));
+    io::JointsCsvWriter(dir.File("joints.csv"), {"l_hip"}).Write(0, 0.0, {glm::dvec3(0.0)});
+    RequireOneLineError(Run(dir, "compare " + dir.File("joints.csv") + " " + dir.File("joints.csv") + " --varying"),
+                        "--varying: applies to pose tables");
+    io::PoseCsvWriter(dir.File("still.csv"), {"root_z"}).Write(0, 0.0, {1.0}, 0.0);
+    RequireOneLineError(Run(dir, "compare " + dir.File("still.csv") + " " + dir.File("still.csv") + " --varying"),
+                        "--varying: no variable changes");
+  }
   SECTION("pose against joints") {
     io::JointsCsvWriter(dir.File("joints.csv"), {"l_hip"}).Write(0, 0.0, {glm::dvec3(0.0)});
     RequireOneLineError(Run(dir, "compare " + dir.File("pose.csv") + " " + dir.File("joints.csv")),

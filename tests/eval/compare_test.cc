@@ -124,6 +124,11 @@ TEST_CASE("ComparePoses errors: no common frame, no common column, NaN") {
                     "t.csv: frame 1 column root_x: no value (NaN)");
   CHECK_THROWS_WITH(ComparePoses(ref, Table({"root_x"}, {{0, {nan}}}), {}, "t.csv", "r.csv"),
                     "r.csv: frame 0 column root_x: no value (NaN)");
+  // Tables built in memory may repeat a frame (files cannot): refused.
+  CHECK_THROWS_WITH(ComparePoses(ref, Table({"root_x"}, {{0, {0.0}}, {0, {0.1}}}), {}, "t.csv", "r.csv"),
+                    "r.csv: frame: frame 0 appears twice");
+  CHECK_THROWS_WITH(ComparePoses(Table({"root_x"}, {{1, {0.0}}, {1, {0.1}}}), ref, {}, "t.csv", "r.csv"),
+                    "t.csv: frame: frame 1 appears twice");
 }
 
 TEST_CASE("CompareJoints: per-joint RMS and max 3-D distance in mm") {

@@ -112,6 +112,11 @@ TEST_CASE("scene errors are one line naming the file and the key") {
              Contains("lighting.light[0].colour: unknown key"));
   CHECK_THAT(Error(m + "[background]\nlevel = 2\n"), Contains("s.toml: background.level: must be in [0, 1]"));
   CHECK_THAT(Error(m + "[background]\ngrey = 2\n"), Contains("background.grey: unknown key"));
+  CHECK_THAT(Error(m + "[background]\ntexture_px = 1e6\n"), Contains("background.texture_px: must be <= 4096"));
+  CHECK_THAT(Error(m + "[background]\nseed = 1e12\n"), Contains("background.seed: expected an integer"));
+  bad = m;
+  bad.replace(bad.find("width = 80"), 10, "width = 1e10");
+  CHECK_THAT(Error(bad), Contains("camera[0].width: expected an integer"));
   CHECK_THAT(Error("[[camera]\n"), Contains("s.toml: line 1"));
   CHECK_THROWS_AS(LoadScene("/nonexistent/scene.toml"), InputError);
 }

@@ -141,6 +141,8 @@ TEST_CASE("schedule errors name the file and the key") {
   CHECK_THAT(error("[[stage]]\ndofs = [\"root\"]\nscan = [\"pelvis\"]\n"), Catch::Contains("stage[0].scan[0]"));
   CHECK_THAT(error("[[stage]]\ndofs = [\"root\"]\nscan = [\"wing\"]\n"), Catch::Contains("wing"));
   CHECK_THAT(error("[[stage]]\ndofs = [\"root\"]\nscan_step_deg = 0\n"), Catch::Contains("stage[0].scan_step_deg"));
+  CHECK_THAT(error("[[stage]]\ndofs = [\"root\"]\nscan_step_deg = 0.01\n"),
+             Catch::Contains("stage[0].scan_step_deg: must be >= 0.5"));
   CHECK_THAT(error("[[stage]]\ndofs = [\"root\"]\nscan_range_deg = -5\n"), Catch::Contains("stage[0].scan_range_deg"));
   CHECK_THAT(error("[[round]]\nlevel = 3\n"), Catch::Contains("round[0].level: must be 0, 1 or 2"));
   CHECK_THAT(error("[[round]]\nmethod = \"simplex\"\n"), Catch::Contains("round[0].method"));
