@@ -8,5 +8,4 @@ target_compile_definitions(test_app_track_cli PRIVATE ELLITRACK_BIN="$<TARGET_FI
 # `ellitrack demo`, reduced (3 frames at 384x288 on the CPU twin).
 ellitrack_add_test(app demo_cli SOURCES demo_cli_test.cc LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_app_demo_cli ellitrack)
-target_include_directories(test_app_demo_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 target_compile_definitions(test_app_demo_cli PRIVATE ELLITRACK_BIN="$<TARGET_FILE:ellitrack>")

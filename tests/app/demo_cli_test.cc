@@ -2,8 +2,6 @@
 // half-twisting somersault's first 3 frames at half size (384x288), the CPU
 // twin (bit-identical scores to the Vulkan engine, faster under the
 // validation layer), all 57 DoF free, from digitised start points.
-#include <sys/wait.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,7 +10,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
-#include "temp_dir.h"
+#include "common/cli_run.h"
 
 namespace ellitrack {
 namespace {
@@ -20,20 +18,13 @@ namespace {
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test_support::Slurp;
 
 int Run(const test_support::TempDir& dir, const std::string& args, std::string& out, std::string& err) {
-  const std::string cmd = std::string(ELLITRACK_BIN) + " " + args + " >" + dir.File("stdout.txt") + " 2>" +
-                          dir.File("stderr.txt") + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  out = Slurp(dir.File("stdout.txt"));
-  err = Slurp(dir.File("stderr.txt"));
-  return WEXITSTATUS(status);
+  const test_support::CliResult r = test_support::RunEllitrack(dir, args);
+  out = r.out;
+  err = r.err;
+  return r.code;
 }
 
 TEST_CASE("ellitrack demo renders, tracks and compares (reduced: 3 frames, 384x288)") {

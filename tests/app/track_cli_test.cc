@@ -9,6 +9,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "common/cli_run.h"
+
 #include "io/result_csv.h"
 #include "session_fixture.h"
 
@@ -17,32 +19,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result Run(const test_support::TempDir& dir, const std::string& args) {
-  const std::string cmd = std::string(ELLITRACK_BIN) + " " + args + " >" + dir.File("stdout.txt") + " 2>" +
-                          dir.File("stderr.txt") + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  return {WEXITSTATUS(status), Slurp(dir.File("stdout.txt")), Slurp(dir.File("stderr.txt"))};
-}
-
-// One line "ellitrack: error: ..." and exit code 1.
-void RequireOneLineError(const Result& r, const std::string& part) {
-  INFO("stderr: " << r.err);
-  CHECK(r.code == 1);
-  CHECK_THAT(r.err, Contains("ellitrack: error: ") && Contains(part));
-  CHECK(r.err.find('\n') == r.err.size() - 1);
+using test_support::RequireOneLineError;
+using test_support::Slurp;
+using Result = test_support::CliResult;
+inline Result Run(const test_support::TempDir& dir, const std::string& args) {
+  return test_support::RunEllitrack(dir, args);
 }
 
 TEST_CASE("ellitrack track writes every output, resumes, and render draws the poses") {

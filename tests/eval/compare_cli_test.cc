@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include <catch2/catch.hpp>
+
+#include "common/cli_run.h"
 #include <nlohmann/json.hpp>
 
 #include "common/temp_dir.h"
@@ -17,31 +19,11 @@ namespace ellitrack {
 namespace {
 
 using Catch::Matchers::Contains;
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result Run(const test_support::TempDir& dir, const std::string& args) {
-  const std::string cmd = std::string(ELLITRACK_BIN) + " " + args + " >" + dir.File("stdout.txt") + " 2>" +
-                          dir.File("stderr.txt") + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  return {WEXITSTATUS(status), Slurp(dir.File("stdout.txt")), Slurp(dir.File("stderr.txt"))};
-}
-
-void RequireOneLineError(const Result& r, const std::string& part) {
-  INFO("stderr: " << r.err);
-  CHECK(r.code == 1);
-  CHECK_THAT(r.err, Contains("ellitrack: error: ") && Contains(part));
-  CHECK(r.err.find('\n') == r.err.size() - 1);
+using test_support::RequireOneLineError;
+using test_support::Slurp;
+using Result = test_support::CliResult;
+inline Result Run(const test_support::TempDir& dir, const std::string& args) {
+  return test_support::RunEllitrack(dir, args);
 }
 
 // reference: root_z 1.0 -> 1.79 m, root_twist 359 / 10 / 20 deg, l_knee_flexion constant 5.
