@@ -123,7 +123,9 @@ FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, con
   const std::uint64_t all_segments = schedule.RenderedSegments(schedule.rounds.size(), 0);
   auto frame_score = [&](const body::Pose& p) {
     const body::Pose one[] = {p};
-    return objective.Evaluate(one, all_segments, 0)[0];
+    // The pose is its own reference: when the engine still holds its sums
+    // (the final round's last move), nothing is ray-cast again.
+    return objective.Evaluate(one, all_segments, 0, &p)[0];
   };
   double best_score = frame_score(result.pose);
   for (std::size_t r = 0; r < schedule.rounds.size(); ++r) {
@@ -135,21 +137,21 @@ FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, con
           MakeProblem(stage, round, schedule.free, schedule.RenderedSegments(r, k), schedule.max_evaluations);
       if (problem.dofs.empty()) continue;
       const auto ts = std::chrono::steady_clock::now();
-      long hedge_evaluations = 0, hedge_calls = 0;
+      long extra_evaluations = 0, extra_calls = 0;
       if (r == 0 && !options.alternatives.empty())
-        result.pose = HedgeStart(objective, model, problem, result.pose, options.alternatives, hedge_evaluations,
-                                 hedge_calls);
+        result.pose = HedgeStart(objective, model, problem, result.pose, options.alternatives, extra_evaluations,
+                                 extra_calls);
       if (r == 0)
         for (int seg : stage.scan)
           result.pose = ScanJoint(objective, model, problem, result.pose, seg, stage.scan_step_deg,
-                                  stage.scan_range_deg, hedge_evaluations, hedge_calls);
+                                  stage.scan_range_deg, extra_evaluations, extra_calls);
       const SearchResult sr =
           round.method == Method::kPattern
               ? PatternSearch(objective, problem, result.pose, PatternOptions{stage.pairs, round.min_step_scale, round.shrink})
               : SingleVariableSearch(objective, problem, result.pose, SingleOptions{stage.isolated});
       result.pose = sr.pose;
       result.stages.push_back(StageTiming{stage.name, static_cast<int>(r), round.level,
-                                          sr.evaluations + hedge_evaluations, sr.calls + hedge_calls, sr.score,
+                                          sr.evaluations + extra_evaluations, sr.calls + extra_calls, sr.score,
                                           Seconds(ts)});
     }
     const double score = frame_score(result.pose);

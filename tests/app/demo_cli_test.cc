@@ -21,7 +21,7 @@ using Catch::Matchers::Contains;
 using test_support::Slurp;
 
 int Run(const test_support::TempDir& dir, const std::string& args, std::string& out, std::string& err) {
-  const test_support::CliResult r = test_support::RunEllitrack(dir, args);
+  const test_support::CliResult r = test_support::Run(dir, args);
   out = r.out;
   err = r.err;
   return r.code;

@@ -21,10 +21,8 @@ namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 using test_support::RequireOneLineError;
 using test_support::Slurp;
+using test_support::Run;
 using Result = test_support::CliResult;
-inline Result Run(const test_support::TempDir& dir, const std::string& args) {
-  return test_support::RunEllitrack(dir, args);
-}
 
 TEST_CASE("ellitrack track writes every output, resumes, and render draws the poses") {
   test_support::TempDir dir;

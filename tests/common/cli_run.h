@@ -31,7 +31,7 @@ struct CliResult {
 
 // Runs `ellitrack <args>` with stdin from /dev/null; stdout and stderr go
 // through files in `dir`.
-inline CliResult RunEllitrack(const TempDir& dir, const std::string& args) {
+inline CliResult Run(const TempDir& dir, const std::string& args) {
   const std::string cmd = std::string(ELLITRACK_BIN) + " " + args + " >" + dir.File("stdout.txt") + " 2>" +
                           dir.File("stderr.txt") + " </dev/null";
   const int status = std::system(cmd.c_str());

@@ -21,10 +21,8 @@ namespace {
 using Catch::Matchers::Contains;
 using test_support::RequireOneLineError;
 using test_support::Slurp;
+using test_support::Run;
 using Result = test_support::CliResult;
-inline Result Run(const test_support::TempDir& dir, const std::string& args) {
-  return test_support::RunEllitrack(dir, args);
-}
 
 // reference: root_z 1.0 -> 1.79 m, root_twist 359 / 10 / 20 deg, l_knee_flexion constant 5.
 // tracked: root_z +8 mm on frame 1, root_twist 1 (wraps to +2), 10, 17 (-3).

@@ -22,10 +22,8 @@ namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 using test_support::RequireOneLineError;
 using test_support::Slurp;
+using test_support::Run;
 using Result = test_support::CliResult;
-inline Result Run(const test_support::TempDir& dir, const std::string& args) {
-  return test_support::RunEllitrack(dir, args);
-}
 
 TEST_CASE("ellitrack synth writes a 2-frame sequence that ellitrack track runs as is") {
   test_support::TempDir dir;
