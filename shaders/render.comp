@@ -9,9 +9,9 @@
 
 layout(local_size_x = 16, local_size_y = 16) in;  // one pixel per invocation
 
-layout(std430, binding = 10) writeonly buffer ModelImage { uint model_pixels[]; };
-layout(std430, binding = 11) writeonly buffer SegmentImage { uint segment_pixels[]; };
-layout(std430, binding = 12) writeonly buffer MaskedTarget { uint masked_target_pixels[]; };
+layout(std430, binding = 9) writeonly buffer ModelImage { uint model_pixels[]; };
+layout(std430, binding = 10) writeonly buffer SegmentImage { uint segment_pixels[]; };
+layout(std430, binding = 11) writeonly buffer MaskedTarget { uint masked_target_pixels[]; };
 
 void main() {
   uint local_tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;

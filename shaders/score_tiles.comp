@@ -11,13 +11,13 @@
 // pixels; the nearest-hit update is branch-free.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_ballot : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
 #include "raycast.glsl"
 
 layout(local_size_x = 16, local_size_y = 2) in;
 
-layout(std430, binding = 10) writeonly buffer Partials { uint partials[]; };
-
-shared uint partial_sums[5][32];
+// Zeroed by the host before the dispatch; each subgroup adds its sums.
+layout(std430, binding = 9) buffer Partials { uint partials[]; };
 
 const uint kNone = 0xFFFFFFFFu;
 
@@ -41,8 +41,8 @@ const uint kNone = 0xFFFFFFFFu;
     ShadeRecord sh = LoadShade(hit ? best_e : pc.record_base);               \
     vec3 model = Shade(sh, vw, fu, float(v), hit ? best_s : 1.0);                       \
     uint px = vw.pixel_offset + min(v, vw.height - 1u) * vw.width + min(u, vw.width - 1u); \
-    vec3 target = UnpackRgb8(TargetPixel(px));                                        \
-    vec2 d = ColourDifference(model, target, TargetNorm(px));                           \
+    uvec4 tt = TargetTexel(px);                                                         \
+    vec2 d = ColourDifference(model, UnpackRgb8(tt.x), uintBitsToFloat(tt.yzw));        \
     acc0 += hit ? ToUnits(d.x) : 0u;                                                    \
     acc1 += hit ? ToUnits(d.y) : 0u;                                                    \
     if (pc.has_background != 0u) {                                                     \
@@ -90,16 +90,19 @@ void main() {
   ACCUMULATE(3u, best_s3, best_e3) ACCUMULATE(4u, best_s4, best_e4) ACCUMULATE(5u, best_s5, best_e5)
   ACCUMULATE(6u, best_s6, best_e6) ACCUMULATE(7u, best_s7, best_e7)
 
-  uint lid = gl_LocalInvocationIndex;
-  partial_sums[0][lid] = acc0;
-  partial_sums[1][lid] = acc1;
-  partial_sums[2][lid] = acc2;
-  partial_sums[3][lid] = acc3;
-  partial_sums[4][lid] = acc4;
-  barrier();
-  if (lid < 5u) {
-    uint sum = 0u;  // integer sum: exact, independent of order
-    for (uint j = 0u; j < 32u; ++j) sum += partial_sums[lid][j];
-    partials[tile_index * 5u + lid] = sum;
+  // Integer sums: exact and independent of order, so the subgroups' atomic
+  // adds give the same partials on every run and every device.
+  acc0 = subgroupAdd(acc0);
+  acc1 = subgroupAdd(acc1);
+  acc2 = subgroupAdd(acc2);
+  acc3 = subgroupAdd(acc3);
+  acc4 = subgroupAdd(acc4);
+  if (subgroupElect()) {
+    uint base = tile_index * 5u;
+    if (acc0 != 0u) atomicAdd(partials[base + 0u], acc0);
+    if (acc1 != 0u) atomicAdd(partials[base + 1u], acc1);
+    if (acc2 != 0u) atomicAdd(partials[base + 2u], acc2);
+    if (acc3 != 0u) atomicAdd(partials[base + 3u], acc3);
+    if (acc4 != 0u) atomicAdd(partials[base + 4u], acc4);
   }
 }

@@ -1,7 +1,7 @@
 // Buffer layouts shared by the engine's compute shaders. Mirrors the C++
 // structs in src/engine/batch_prep.h (sizes 64, 128, 80, 48, 16 bytes; the
 // same under std140 and std430 since every member is 4-byte or a vec4).
-// Bindings 0-9 are common to score_tiles.comp and render.comp.
+// Bindings 0-8 are common to score_tiles.comp and render.comp.
 #ifndef ELLITRACK_RECORDS_GLSL
 #define ELLITRACK_RECORDS_GLSL
 
@@ -59,39 +59,28 @@ layout(std430, binding = 4) readonly buffer Lists { uint lists[]; };
 // texel fetch is a vectorised gather on SIMD executors, storage buffer reads
 // are not. Pixels are packed r | g << 8 | b << 16.
 // Frame constants precomputed on the host (FrameImages): n(target) and the
-// background term's per-pixel units.
-layout(binding = 5) uniform usamplerBuffer target_texels;
-layout(binding = 6) uniform samplerBuffer target_norm_texels;       // RGBA32F: n(target), 0
-layout(binding = 7) uniform usamplerBuffer background_texels;
-layout(binding = 8) uniform usamplerBuffer background_unit_texels;  // RG32UI: bg_rgb, bg_norm units
-layout(binding = 9) uniform usamplerBuffer projected_texels;        // binding 1's buffer as uints, from record 0
+// background term's per-pixel units. The target and n(target) share one
+// texel (one gather per pixel).
+layout(binding = 5) uniform usamplerBuffer target_texels;           // RGBA32UI: packed target, n(target) r, g, b as float bits
+layout(binding = 6) uniform usamplerBuffer background_texels;
+layout(binding = 7) uniform usamplerBuffer background_unit_texels;  // RG32UI: bg_rgb, bg_norm units
+layout(binding = 8) uniform usamplerBuffer projected_texels;        // binding 1's buffer as RGBA32UI texels, from record 0
 
-uint TargetPixel(uint px) { return texelFetch(target_texels, int(px)).r; }
-vec3 TargetNorm(uint px) { return texelFetch(target_norm_texels, int(px)).rgb; }
+uvec4 TargetTexel(uint px) { return texelFetch(target_texels, int(px)); }
+uint TargetPixel(uint px) { return TargetTexel(px).x; }
 uint BackgroundPixel(uint px) { return texelFetch(background_texels, int(px)).r; }
 uvec2 BackgroundUnits(uint px) { return texelFetch(background_unit_texels, int(px)).rg; }
 
-// Shading data of global projected record e (ProjectedRecord::shade: 32 words per record, shade at word 16).
+// Shading data of global projected record e (ProjectedRecord::shade: 8
+// texels of 4 words per record, shade from texel 4). Four vector fetches:
+// each texel fetch is a per-lane gather on SIMD executors.
 ShadeRecord LoadShade(uint e) {
-  int w = int(e * 32u + 16u);
-  ShadeRecord s;
-  s.n00 = uintBitsToFloat(texelFetch(projected_texels, w + 0).r);
-  s.n01 = uintBitsToFloat(texelFetch(projected_texels, w + 1).r);
-  s.n02 = uintBitsToFloat(texelFetch(projected_texels, w + 2).r);
-  s.n11 = uintBitsToFloat(texelFetch(projected_texels, w + 3).r);
-  s.n12 = uintBitsToFloat(texelFetch(projected_texels, w + 4).r);
-  s.n22 = uintBitsToFloat(texelFetch(projected_texels, w + 5).r);
-  s.m0 = uintBitsToFloat(texelFetch(projected_texels, w + 6).r);
-  s.m1 = uintBitsToFloat(texelFetch(projected_texels, w + 7).r);
-  s.m2 = uintBitsToFloat(texelFetch(projected_texels, w + 8).r);
-  s.r = uintBitsToFloat(texelFetch(projected_texels, w + 9).r);
-  s.g = uintBitsToFloat(texelFetch(projected_texels, w + 10).r);
-  s.b = uintBitsToFloat(texelFetch(projected_texels, w + 11).r);
-  s.segment = texelFetch(projected_texels, w + 12).r;
-  s.pad0 = 0u;
-  s.pad1 = 0u;
-  s.pad2 = 0u;
-  return s;
+  int w = int(e * 8u + 4u);
+  vec4 a = uintBitsToFloat(texelFetch(projected_texels, w + 0));
+  vec4 b = uintBitsToFloat(texelFetch(projected_texels, w + 1));
+  vec4 c = uintBitsToFloat(texelFetch(projected_texels, w + 2));
+  uint segment = texelFetch(projected_texels, w + 3).r;
+  return ShadeRecord(a.x, a.y, a.z, a.w, b.x, b.y, b.z, b.w, c.x, c.y, c.z, c.w, segment, 0u, 0u, 0u);
 }
 
 layout(push_constant) uniform Push {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <string>
 
 #include "core/error.h"
@@ -38,10 +39,11 @@ GpuEngine::GpuEngine(VulkanContext& context, const GpuEngineOptions& options)
   for (std::size_t i = 5; i < kCommonBindings; ++i)
     types[i] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;  // per-pixel frame data, projected records as uints
   for (int l = 0; l < kMaxLevels; ++l) {
-    target_norms_[l].set_texel_format(VK_FORMAT_R32G32B32A32_SFLOAT);
+    targets_[l].set_texel_format(VK_FORMAT_R32G32B32A32_UINT);
     background_units_[l].set_texel_format(VK_FORMAT_R32G32_UINT);
   }
-  no_target_norm_.set_texel_format(VK_FORMAT_R32G32B32A32_SFLOAT);
+  no_target_.set_texel_format(VK_FORMAT_R32G32B32A32_UINT);
+  projected_.set_texel_format(VK_FORMAT_R32G32B32A32_UINT);  // LoadShade reads 4 words per fetch
   no_background_units_ = Buffer(context_, 256);
   no_background_units_.set_texel_format(VK_FORMAT_R32G32_UINT);
   reduce_pipeline_ = std::make_unique<ComputePipeline>(context_, shaders::Reduce(), 3, sizeof(std::uint32_t));
@@ -69,8 +71,15 @@ void GpuEngine::OnSceneChanged() {
 
 void GpuEngine::OnImagesChanged() {
   for (int l = 0; l < images_->num_levels(); ++l) {
-    UploadVector(context_, targets_[l], images_->packed_targets(l));
-    UploadVector(context_, target_norms_[l], images_->target_norms(l));
+    // Target texels: packed rgb, then n(target) r, g, b as float bits.
+    const std::vector<std::uint32_t>& packed = images_->packed_targets(l);
+    const std::vector<float>& norms = images_->target_norms(l);
+    std::vector<std::uint32_t> texels(packed.size() * 4);
+    for (std::size_t p = 0; p < packed.size(); ++p) {
+      texels[p * 4] = packed[p];
+      std::memcpy(&texels[p * 4 + 1], &norms[p * 4], 3 * sizeof(float));
+    }
+    UploadVector(context_, targets_[l], texels);
     if (images_->has_background()) {
       UploadVector(context_, backgrounds_[l], images_->packed_backgrounds(l));
       UploadVector(context_, background_units_[l], images_->background_units(l));
@@ -80,17 +89,13 @@ void GpuEngine::OnImagesChanged() {
 
 std::array<Buffer*, GpuEngine::kCommonBindings> GpuEngine::CommonBindings(int level, std::size_t pixels) {
   Buffer* target = &targets_[level];
-  Buffer* norm = &target_norms_[level];
   if (!images_) {  // rendering without video: black target
-    EnsureCapacity(context_, no_target_, pixels * sizeof(std::uint32_t));
-    EnsureCapacity(context_, no_target_norm_, pixels * 4 * sizeof(float));
-    std::fill_n(no_target_.as<std::uint32_t>(), pixels, 0u);
-    std::fill_n(no_target_norm_.as<float>(), pixels * 4, 0.0f);
+    EnsureCapacity(context_, no_target_, pixels * 4 * sizeof(std::uint32_t));
+    std::fill_n(no_target_.as<std::uint32_t>(), pixels * 4, 0u);
     target = &no_target_;
-    norm = &no_target_norm_;
   }
   const bool bg = images_ && images_->has_background();
-  return {&views_,  &projected_, &lights_, &tiles_, &lists_, target, norm, bg ? &backgrounds_[level] : target,
+  return {&views_, &projected_, &lights_, &tiles_, &lists_, target, bg ? &backgrounds_[level] : target,
           bg ? &background_units_[level] : &no_background_units_, &projected_};
 }
 
@@ -142,6 +147,7 @@ void GpuEngine::UploadBatch(const PreparedBatch& prep, int level, std::size_t ex
   UploadVector(context_, lists_, prep.lists);
   UploadVector(context_, tile_begin_, prep.view_tile_begin);
   EnsureCapacity(context_, partials_, prep.tiles.size() * 5 * sizeof(std::uint32_t));
+  std::fill_n(partials_.as<std::uint32_t>(), prep.tiles.size() * 5, 0u);  // score_tiles.comp adds into them
 }
 
 std::vector<ViewScore> GpuEngine::Score(const Batch& batch, BatchStats* stats) {

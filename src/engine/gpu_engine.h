@@ -41,7 +41,7 @@ class GpuEngine final : public Engine {
     float ambient;
     std::uint32_t has_background;
   };
-  static constexpr std::size_t kCommonBindings = 10;  // shaders/include/records.glsl
+  static constexpr std::size_t kCommonBindings = 9;  // shaders/include/records.glsl
   // Buffers of bindings 0..9 for a batch at `level`; `pixels` sizes the
   // stand-ins used when no images are set.
   std::array<Buffer*, kCommonBindings> CommonBindings(int level, std::size_t pixels);
@@ -56,8 +56,8 @@ class GpuEngine final : public Engine {
   std::unique_ptr<ComputePipeline> score_pipeline_, reduce_pipeline_, render_pipeline_;
   std::vector<VkDescriptorType> binding_types_;  // score/render bindings
   Buffer views_, lights_, projected_, tiles_, lists_, tile_begin_, partials_, totals_;
-  Buffer targets_[kMaxLevels], target_norms_[kMaxLevels], backgrounds_[kMaxLevels], background_units_[kMaxLevels];
-  Buffer no_target_, no_target_norm_, no_background_units_;  // bound when images (or backgrounds) are absent
+  Buffer targets_[kMaxLevels], backgrounds_[kMaxLevels], background_units_[kMaxLevels];  // targets_: RGBA32UI target texels (records.glsl)
+  Buffer no_target_, no_background_units_;  // bound when images (or backgrounds) are absent
   Buffer render_model_, render_segment_, render_masked_;
 };
 
