@@ -180,6 +180,17 @@ void VulkanContext::CreateDevice() {
     }
   }
   if (!found) throw VulkanError(std::string("device '") + properties_.deviceName + "' has no compute queue");
+  // score_tiles.comp uses subgroup ballot, vote and arithmetic in compute shaders.
+  VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+  VkPhysicalDeviceProperties2 props2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+  props2.pNext = &subgroup;
+  vkGetPhysicalDeviceProperties2(physical_device_, &props2);
+  const VkSubgroupFeatureFlags needed =
+      VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_BALLOT_BIT | VK_SUBGROUP_FEATURE_ARITHMETIC_BIT;
+  if ((subgroup.supportedOperations & needed) != needed || !(subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT))
+    throw VulkanError(std::string("device '") + properties_.deviceName +
+                      "' lacks subgroup ballot / arithmetic operations in compute shaders (Vulkan 1.1); pick "
+                      "another with --device (or 'cpu')");
 
   const float priority = 1.0f;
   VkDeviceQueueCreateInfo queue_info{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
