@@ -32,7 +32,7 @@ void AddRenderCommand(CLI::App& app) {
   cmd->callback([args] {
     const track::Session session = track::LoadSession(args->session, DefaultModelPath());
     const int n = track::RunRender(session, args->pose, args->out, args->frames, args->device, PrintWarning);
-    std::printf("rendered %d poses into %s\n", n, args->out.c_str());
+    std::printf("rendered %d poses into %s (their scores: %s/pose.csv)\n", n, args->out.c_str(), args->out.c_str());
   });
 }
 

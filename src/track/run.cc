@@ -114,12 +114,29 @@ nlohmann::json Settings(const Session& s, const SessionInputs& in, const io::Fra
 
 nlohmann::json FrameExtra(const FrameResult& r) {
   nlohmann::json stage_s = nlohmann::json::object(), level_s = nlohmann::json::object();
+  nlohmann::json stage_evaluations = nlohmann::json::object(), level_evaluations = nlohmann::json::object();
   for (const StageTiming& t : r.stages) {
     stage_s[t.stage] = stage_s.value(t.stage, 0.0) + t.wall_s;
+    stage_evaluations[t.stage] = stage_evaluations.value(t.stage, 0L) + t.evaluations;
     const std::string level = std::to_string(t.level);
     level_s[level] = level_s.value(level, 0.0) + t.wall_s;
+    level_evaluations[level] = level_evaluations.value(level, 0L) + t.evaluations;
   }
-  return {{"score_calls", r.score_calls}, {"stage_s", stage_s}, {"level_s", level_s}};
+  nlohmann::json runs = nlohmann::json::array();  // every stage run, in order
+  for (const StageTiming& t : r.stages)
+    runs.push_back({{"stage", t.stage},
+                    {"round", t.round},
+                    {"level", t.level},
+                    {"evaluations", t.evaluations},
+                    {"score_calls", t.score_calls},
+                    {"score", t.score},
+                    {"wall_s", t.wall_s}});
+  return {{"score_calls", r.score_calls},
+          {"stages", runs},
+          {"stage_s", stage_s},
+          {"level_s", level_s},
+          {"stage_evaluations", stage_evaluations},
+          {"level_evaluations", level_evaluations}};
 }
 
 // Where a resumed run starts: the last complete frame of pose.csv and
@@ -312,12 +329,19 @@ int RunRender(const Session& s, const std::string& pose_csv, const std::string& 
   const io::FrameRange range = Range(frames.empty() ? ":" : frames, in.frame_count(), "--frames", "");
   EngineHolder engine = MakeEngine(device);
   engine.engine->SetScene(in.views(), SessionLighting(s, in.cameras()));
+  fs::create_directories(out_dir);
+  // The poses again, each with the tracker's frame score on these images.
+  io::PoseCsvWriter scored((fs::path(out_dir) / "pose.csv").string(), body::DofNames(s.model));
+  EngineObjective objective(*engine.engine, s.model, s.score);
+  const std::uint64_t all_segments = s.schedule.RenderedSegments(s.schedule.rounds.size(), 0);
   int drawn = 0;
   for (const io::PoseRow& row : table.rows) {
     if (row.frame < range.begin || row.frame >= range.end) continue;
     engine.engine->SetImages(
         std::make_shared<engine::FrameImages>(in.views(), in.ReadFrame(row.frame), in.backgrounds(), 1));
-    const auto renders = RenderPose(*engine.engine, s.model, body::Pose{row.dof});
+    const body::Pose pose[] = {body::Pose{row.dof}};
+    scored.Write(row.frame, row.time, row.dof, objective.Evaluate(pose, all_segments, 0)[0]);
+    const auto renders = RenderPose(*engine.engine, s.model, pose[0]);
     for (std::size_t v = 0; v < renders.size(); ++v) {
       const engine::Render& r = renders[v];
       const fs::path dir = fs::path(out_dir) / in.cameras()[v].name;

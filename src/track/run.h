@@ -61,8 +61,11 @@ struct RunSummary {
 RunSummary RunTrack(const Session& session, const RunOptions& options);
 
 // Renders the poses of `pose_csv` (rows within `frames`, "" = all) into
-// out_dir/<camera>/<frame>_{model,segment,target}.png. Returns the number of
-// poses drawn.
+// out_dir/<camera>/<frame>_{model,segment,target}.png, and writes them to
+// out_dir/pose.csv with `score` recomputed: the tracker's frame score on
+// this session's images (full resolution, every scheduled segment; the
+// same as a track's pose.csv score, so a run can be checked against
+// another pose, e.g. synthetic truth). Returns the number of poses drawn.
 int RunRender(const Session& session, const std::string& pose_csv, const std::string& out_dir,
               const std::string& frames, const std::string& device, const std::function<void(const std::string&)>& warn);
 

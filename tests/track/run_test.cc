@@ -67,6 +67,19 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
   CHECK(summary["frames"].size() == 2);
   CHECK(summary["frames"][0]["evaluations"].get<long>() > 0);
   CHECK(summary["frames"][0]["stage_s"].contains("root"));
+  {  // every stage run, in order; their evaluations add up to the stage totals
+    const nlohmann::json& f0 = summary["frames"][0];
+    REQUIRE(!f0["stages"].empty());  // stages without free DoF do not run
+    CHECK(f0["stages"].size() <= s.schedule.rounds.size() * s.schedule.stages.size());
+    CHECK(f0["stages"].back()["round"].get<std::size_t>() == s.schedule.rounds.size() - 1);
+    CHECK(f0["stages"][0]["stage"].get<std::string>() == s.schedule.stages[0].name);
+    CHECK(f0["stages"][0]["level"].get<int>() == s.schedule.rounds[0].level);
+    long root = 0;
+    for (const auto& run : f0["stages"])
+      if (run["stage"].get<std::string>() == "root") root += run["evaluations"].get<long>();
+    CHECK(root == f0["stage_evaluations"]["root"].get<long>());
+    CHECK(root > 0);
+  }
   CHECK(summary["settings"]["schedule"].get<std::string>() == s.schedule_text);
   CHECK(summary["device"].get<std::string>() == r.device);
   CHECK(fs::exists(full + "/images/side/000001_model.png"));
@@ -108,6 +121,15 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
     for (const char* kind : {"model", "segment", "target"})
       CHECK(fs::exists(out + "/front/000001_" + std::string(kind) + ".png"));
     CHECK_FALSE(fs::exists(out + "/front/000000_model.png"));
+    // The poses again with the tracker's frame score: the track's own score
+    // (of the unrounded pose; pose.csv rounds to 0.01 mm / 0.001 deg).
+    const io::PoseTable scored = io::ReadPoseCsv(out + "/pose.csv");
+    const io::PoseTable tracked = io::ReadPoseCsv(full + "/pose.csv");
+    REQUIRE(scored.rows.size() == 1);
+    CHECK(scored.rows[0].frame == 1);
+    CHECK(scored.rows[0].dof == tracked.rows[1].dof);
+    CHECK(scored.rows[0].score == Approx(tracked.rows[1].score).epsilon(1e-3));
+    CHECK(scored.rows[0].score != Approx(tracked.rows[0].score).epsilon(1e-3));  // frame 1's images, not frame 0's
   }
 }
 
