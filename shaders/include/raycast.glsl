@@ -54,31 +54,29 @@ uint PackRgb8(vec3 c) {
   return b.x | (b.y << 8) | (b.z << 16);
 }
 
-float Smooth(float e0, float e1, float x) {
-  float t = clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+// Smoothstep of t, clamped to [0, 1].
+float SmoothRamp(float t) {
+  t = clamp(t, 0.0, 1.0);
   return t * t * (3.0 - 2.0 * t);
 }
 
 // Lambert-shaded colour of ellipsoid `sh` hit at camera depth s on pixel (u, v) of view `vw`.
+// Branch-free: one formula for point, hard and soft spot lights (LightRecord).
 vec3 Shade(ShadeRecord sh, ViewRecord vw, float u, float v, float s) {
   vec3 ray = vw.w0.xyz * u + vw.w1.xyz * v + vw.w2.xyz;
   vec3 x = vw.centre.xyz + s * ray;
   vec3 n = vec3(sh.n00 * x.x + sh.n01 * x.y + sh.n02 * x.z + sh.m0,
                 sh.n01 * x.x + sh.n11 * x.y + sh.n12 * x.z + sh.m1,
                 sh.n02 * x.x + sh.n12 * x.y + sh.n22 * x.z + sh.m2);
-  n = n / sqrt(dot(n, n));
+  n = n * inversesqrt(dot(n, n));
   float light = pc.ambient;
   for (uint i = 0u; i < kNumLights; ++i) {
     LightRecord L = lights[i];
     vec3 l = L.position.xyz - x;
-    l = l / sqrt(dot(l, l));
+    l = l * inversesqrt(dot(l, l));
     float ndl = max(dot(n, l), 0.0);
-    // Branch-free: nested branches here cost lavapipe ~3.5 ms of fixed time per dispatch.
     float cosang = -dot(l, L.direction.xyz);
-    float smooth_spot = Smooth(L.direction.w, max(L.params.y, L.direction.w + 1e-6), cosang);
-    float hard_spot = cosang >= L.direction.w ? 1.0 : 0.0;
-    float spot = L.params.z != 0.0 ? (L.params.y > L.direction.w ? smooth_spot : hard_spot) : 1.0;
-    light += L.params.x * ndl * spot;
+    light += L.params.x * ndl * SmoothRamp((cosang - L.direction.w) * L.params.y);
   }
   return clamp(vec3(sh.r, sh.g, sh.b) * light, 0.0, 1.0);
 }

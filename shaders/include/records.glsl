@@ -30,8 +30,8 @@ struct ViewRecord {  // world ray of pixel (u, v): centre + s * (w0 u + w1 v + w
 
 struct LightRecord {
   vec4 position;   // xyz world, metres
-  vec4 direction;  // xyz spot axis, w = cos(cut-off)
-  vec4 params;     // intensity, cos(inner), is_spot, unused
+  vec4 direction;  // xyz spot axis, w = cos(cut-off) (-2: point light)
+  vec4 params;     // intensity, 1 / (cos(inner) - cos(cut-off)) (1e30: hard edge), unused, unused
 };
 
 struct TileRecord {

@@ -172,10 +172,12 @@ std::vector<LightRecord> MakeLightRecords(const Lighting& lighting) {
       r.position[i] = static_cast<float>(l.position_world[i]);
       r.direction[i] = static_cast<float>(dir[i]);
     }
-    r.direction[3] = static_cast<float>(std::cos(cut));
+    // The spot factor's ramp (LightRecord): from cos(cut) up to cos(inner);
+    // a point light's ramp starts below -1, so every point is lit.
+    const double width = std::cos(inner) - std::cos(cut);
+    r.direction[3] = spot ? static_cast<float>(std::cos(cut)) : -2.0f;
     r.params[0] = static_cast<float>(l.intensity);
-    r.params[1] = static_cast<float>(std::cos(inner));
-    r.params[2] = spot ? 1.0f : 0.0f;
+    r.params[1] = spot && width > 1e-6 ? static_cast<float>(1.0 / width) : (spot ? 1e30f : 1.0f);
     out.push_back(r);
   }
   return out;

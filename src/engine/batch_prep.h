@@ -61,8 +61,10 @@ static_assert(sizeof(ViewRecord) == 80);
 
 struct alignas(16) LightRecord {
   float position[4];   // xyz world (m)
-  float direction[4];  // xyz unit spot axis, w = cos(cut-off half angle)
-  float params[4];     // intensity, cos(cut-off - penumbra), is_spot (0/1), unused
+  // Spot factor at a point seen from the light at angle a off the axis:
+  // smoothstep of t = clamp((cos a - direction[3]) * params[1], 0, 1).
+  float direction[4];  // xyz unit spot axis, w = cos(cut-off half angle); -2 for a point light (always lit)
+  float params[4];     // intensity, 1 / (cos(cut-off - penumbra) - cos(cut-off)) (1e30: hard edge), unused, unused
 };
 static_assert(sizeof(LightRecord) == 48);
 

@@ -57,8 +57,9 @@ inline std::uint32_t PackRgb8(glm::vec3 c) {
   return b(c.r) | (b(c.g) << 8) | (b(c.b) << 16);
 }
 
-inline float Smooth(float e0, float e1, float x) {
-  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
+// Smoothstep of t, clamped to [0, 1].
+inline float SmoothRamp(float t) {
+  t = std::clamp(t, 0.0f, 1.0f);
   return t * t * (3.0f - 2.0f * t);
 }
 
@@ -66,20 +67,18 @@ inline float Smooth(float e0, float e1, float x) {
 // intensity * max(0, n.l) * spot factor), clamped to [0, 1]. x: the world
 // point (m); n: the outward normal there, any length > 0. Shared with the
 // synthetic-truth renderer (synth/target_render.h), so both shade alike.
+// Branch-free like the shader (LightRecord holds the spot ramp's start and
+// inverse width, so point, hard and soft spot lights take one formula).
 inline glm::vec3 ShadeAt(glm::vec3 albedo, glm::vec3 x, glm::vec3 n, std::span<const LightRecord> lights,
                          float ambient) {
-  n = n / std::sqrt(glm::dot(n, n));
+  n = n * (1.0f / std::sqrt(glm::dot(n, n)));
   float light = ambient;
   for (const LightRecord& L : lights) {
     glm::vec3 l = glm::vec3(L.position[0], L.position[1], L.position[2]) - x;
-    l = l / std::sqrt(glm::dot(l, l));
+    l = l * (1.0f / std::sqrt(glm::dot(l, l)));
     const float ndl = std::max(glm::dot(n, l), 0.0f);
-    // Branch-free like the shader (whose nested branches cost lavapipe ~3.5 ms per dispatch).
     const float cosang = -glm::dot(l, glm::vec3(L.direction[0], L.direction[1], L.direction[2]));
-    const float smooth_spot = Smooth(L.direction[3], std::max(L.params[1], L.direction[3] + 1e-6f), cosang);
-    const float hard_spot = cosang >= L.direction[3] ? 1.0f : 0.0f;
-    const float spot =
-        L.params[2] != 0.0f ? (L.params[1] > L.direction[3] ? smooth_spot : hard_spot) : 1.0f;
+    const float spot = SmoothRamp((cosang - L.direction[3]) * L.params[1]);
     light += L.params[0] * ndl * spot;
   }
   return glm::clamp(albedo * light, 0.0f, 1.0f);
