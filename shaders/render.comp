@@ -7,7 +7,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "raycast.glsl"
 
-layout(local_size_x = 16, local_size_y = 16) in;  // one pixel per invocation
+layout(local_size_x_id = 1, local_size_y_id = 2) in;  // one pixel per invocation; tile x tile (specialisation)
 
 layout(std430, binding = 9) writeonly buffer ModelImage { uint model_pixels[]; };
 layout(std430, binding = 10) writeonly buffer SegmentImage { uint segment_pixels[]; };

@@ -1,5 +1,5 @@
 #version 450
-// Scores one 16x16 tile of one candidate-view per workgroup: ray-casts the
+// Scores one tile (8x8 or 16x16 pixels) of one candidate-view per workgroup: ray-casts the
 // tile's ellipsoid list per pixel, shades the nearest hit and accumulates the
 // fixed-point colour differences over the mask. Writes 5 uints per tile to
 // `partials` (rgb, norm, bg_rgb, bg_norm, mask pixels); reduce.comp sums them.
@@ -14,7 +14,9 @@
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #include "raycast.glsl"
 
-layout(local_size_x = 16, local_size_y = 2) in;
+// Workgroup = one tile: tile x tile/8 invocations (specialisation constants
+// 1 and 2, set by the engine: 8 x 1 or 16 x 2; batch_prep.h kDefaultTileSize).
+layout(local_size_x_id = 1, local_size_y_id = 2) in;
 
 // Zeroed by the host before the dispatch; each subgroup adds its sums.
 layout(std430, binding = 9) buffer Partials { uint partials[]; };

@@ -183,13 +183,16 @@ std::vector<LightRecord> MakeLightRecords(const Lighting& lighting) {
   return out;
 }
 
-PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool all_tiles, bool reference_cached) {
+PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool all_tiles, bool reference_cached,
+                           int tile_size) {
+  if (tile_size != 8 && tile_size != 16) throw InvalidArgument("tile size must be 8 or 16, not " + std::to_string(tile_size));
   if (batch.num_candidates <= 0) throw InvalidArgument("empty batch: no candidates to score");
   if (views.empty()) throw InvalidArgument("no views: set the scene's cameras before scoring");
   if (batch.ellipsoids.empty() || batch.ellipsoids.size() % static_cast<std::size_t>(batch.num_candidates) != 0)
     throw InvalidArgument("batch: " + std::to_string(batch.ellipsoids.size()) + " ellipsoids do not divide into " +
                           std::to_string(batch.num_candidates) + " candidates");
   PreparedBatch out;
+  out.tile_size = tile_size;
   out.num_candidates = batch.num_candidates;
   out.num_views = static_cast<int>(views.size());
   out.per_candidate = static_cast<int>(batch.ellipsoids.size() / static_cast<std::size_t>(batch.num_candidates));
@@ -210,8 +213,8 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
   out.incremental = batch.incremental && batch.culling && !all_tiles && N > 1;
   out.reference_cached = out.incremental && reference_cached;
   for (const View& view : views) {
-    out.tiles_x.push_back((view.width + kTileSize - 1) / kTileSize);
-    out.tiles_y.push_back((view.height + kTileSize - 1) / kTileSize);
+    out.tiles_x.push_back((view.width + tile_size - 1) / tile_size);
+    out.tiles_y.push_back((view.height + tile_size - 1) / tile_size);
   }
   // Tile-space boxes of the drawn ellipsoids of each candidate-view: e, tx0, ty0, tx1, ty1.
   std::vector<std::vector<int>> boxes_of(N * V);
@@ -237,8 +240,8 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
       bb[0] = std::max(bb[0], 0), bb[1] = std::max(bb[1], 0);
       bb[2] = std::min(bb[2], view.width - 1), bb[3] = std::min(bb[3], view.height - 1);
       if (bb[0] > bb[2] || bb[1] > bb[3]) continue;  // off-image
-      boxes.insert(boxes.end(), {static_cast<int>(e), bb[0] / kTileSize, bb[1] / kTileSize, bb[2] / kTileSize,
-                                 bb[3] / kTileSize});
+      boxes.insert(boxes.end(), {static_cast<int>(e), bb[0] / tile_size, bb[1] / tile_size, bb[2] / tile_size,
+                                 bb[3] / tile_size});
     }
     // Incremental candidates: mark the tiles an ellipsoid that differs from
     // the reference's touches, in this pose or in the reference's.
@@ -269,12 +272,12 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
         if (out.reference_cached && cand == 0) continue;  // its sums are known
         if (!changed_tile.empty() ? !changed_tile[t] : (count[t] == 0 && !all_tiles)) continue;
         tile_of[t] = static_cast<std::int64_t>(tiles[cv].size());
-        const std::uint32_t w = static_cast<std::uint32_t>(std::min(kTileSize, view.width - tx * kTileSize));
-        const std::uint32_t h = static_cast<std::uint32_t>(std::min(kTileSize, view.height - ty * kTileSize));
+        const std::uint32_t w = static_cast<std::uint32_t>(std::min(tile_size, view.width - tx * tile_size));
+        const std::uint32_t h = static_cast<std::uint32_t>(std::min(tile_size, view.height - ty * tile_size));
         performed[cv] += static_cast<std::uint64_t>(w) * h * count[t];
         tiles[cv].push_back({static_cast<std::uint32_t>(cv),
-                             static_cast<std::uint32_t>(tx * kTileSize) |
-                                 (static_cast<std::uint32_t>(ty * kTileSize) << 16),
+                             static_cast<std::uint32_t>(tx * tile_size) |
+                                 (static_cast<std::uint32_t>(ty * tile_size) << 16),
                              offset, 0});
         offset += count[t];
       }
@@ -325,8 +328,9 @@ namespace {
 using Sums = ReferenceSums::Sums;
 
 std::size_t GridIndex(const PreparedBatch& prep, std::size_t view, const TileRecord& tile) {
-  return static_cast<std::size_t>((tile.origin >> 16) / kTileSize * static_cast<std::uint32_t>(prep.tiles_x[view]) +
-                                  (tile.origin & 0xFFFFu) / kTileSize);
+  const auto size = static_cast<std::uint32_t>(prep.tile_size);
+  return static_cast<std::size_t>((tile.origin >> 16) / size * static_cast<std::uint32_t>(prep.tiles_x[view]) +
+                                  (tile.origin & 0xFFFFu) / size);
 }
 
 // Adds candidate-view cv's tile partials to s, minus the reference's on the same tiles when given.

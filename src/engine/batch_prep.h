@@ -1,6 +1,6 @@
 // Host-side preparation shared by the GPU engine and its CPU twin: projects
 // every drawn ellipsoid of every candidate into every view as an image-space
-// quadratic, and bins them into 16x16-pixel tile lists.
+// quadratic, and bins them into square tile lists (8 or 16 pixels a side).
 //
 // Records are std430-compatible and uploaded verbatim; the field order is the
 // layout the shaders read (shaders/include/records.glsl).
@@ -15,7 +15,12 @@
 
 namespace ellitrack::engine {
 
-inline constexpr int kTileSize = 16;  // pixels per tile side
+// Pixels per tile side: 8 or 16 (score_tiles.comp gives each invocation a
+// column of 8 pixels, so a tile is tile x tile/8 invocations). Engines pick
+// one (Engine::tile_size): 8 where a subgroup has at most 8 lanes (CPU SIMD
+// executors such as lavapipe: finer culling, one subgroup per tile), 16 on
+// GPUs (32 invocations per workgroup fill a warp).
+inline constexpr int kDefaultTileSize = 16;
 // Projected records per uniform-buffer window (shaders/include/records.glsl).
 inline constexpr std::uint32_t kMaxProjectedPerChunk = 512;  // 64 KiB
 inline constexpr std::size_t kMaxViews = 64;   // views per scene (uniform-buffer array size)
@@ -68,7 +73,7 @@ struct alignas(16) LightRecord {
 };
 static_assert(sizeof(LightRecord) == 48);
 
-// A 16x16 tile of one candidate-view and the ellipsoids that may cover it.
+// A tile (PreparedBatch::tile_size square) of one candidate-view and the ellipsoids that may cover it.
 struct TileRecord {
   std::uint32_t candidate_view;  // candidate * num_views + view
   std::uint32_t origin;          // x | (y << 16), pixels
@@ -80,6 +85,7 @@ struct PreparedBatch {
   int num_candidates = 0;
   int num_views = 0;
   int per_candidate = 0;  // ellipsoids per candidate
+  int tile_size = kDefaultTileSize;  // pixels per tile side
   std::vector<ProjectedRecord> projected;  // [(c * V + v) * E + e]
   std::vector<TileRecord> tiles;           // grouped by candidate-view, in order
   std::vector<std::uint32_t> lists;        // indices into `projected`, ascending within a tile
@@ -142,8 +148,9 @@ std::vector<RecordChunk> PlanRecordChunks(const PreparedBatch& prep, std::uint32
 // non-finite ellipsoid parameters.
 // reference_cached: an incremental batch whose reference sums the caller
 // already has (ReferenceCache): candidate 0's tiles are not emitted.
+// tile_size: 8 or 16 (else InvalidArgument).
 PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool all_tiles = false,
-                           bool reference_cached = false);
+                           bool reference_cached = false, int tile_size = kDefaultTileSize);
 
 // Projects one ellipsoid; returns false when it is not drawn in this view
 // (camera inside it, or it reaches behind kNearPlane). On success fills the

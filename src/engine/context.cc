@@ -191,6 +191,7 @@ void VulkanContext::CreateDevice() {
     throw VulkanError(std::string("device '") + properties_.deviceName +
                       "' lacks subgroup ballot / arithmetic operations in compute shaders (Vulkan 1.1); pick "
                       "another with --device (or 'cpu')");
+  subgroup_size_ = subgroup.subgroupSize;
 
   const float priority = 1.0f;
   VkDeviceQueueCreateInfo queue_info{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};

@@ -38,6 +38,8 @@ class VulkanContext {
   const VkPhysicalDeviceProperties& properties() const { return properties_; }
   const VkPhysicalDeviceMemoryProperties& memory_properties() const { return memory_properties_; }
   std::string device_name() const { return properties_.deviceName; }
+  // Invocations per subgroup (VkPhysicalDeviceSubgroupProperties::subgroupSize).
+  std::uint32_t subgroup_size() const { return subgroup_size_; }
   bool is_cpu_device() const { return properties_.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU; }
   bool validation_enabled() const { return messenger_ != VK_NULL_HANDLE; }
 
@@ -69,6 +71,7 @@ class VulkanContext {
   VkPhysicalDevice physical_device_ = VK_NULL_HANDLE;
   VkPhysicalDeviceProperties properties_{};
   VkPhysicalDeviceMemoryProperties memory_properties_{};
+  std::uint32_t subgroup_size_ = 0;
   VkDevice device_ = VK_NULL_HANDLE;
   std::uint32_t queue_family_ = 0;
   VkQueue queue_ = VK_NULL_HANDLE;

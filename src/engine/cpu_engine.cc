@@ -22,9 +22,10 @@ std::vector<std::uint32_t> ScoreTilesCpu(const PreparedBatch& prep, std::span<co
     const TileRecord& tile = prep.tiles[t];
     const ViewRecord& vw = views[tile.candidate_view % V];
     const std::uint32_t x0 = tile.origin & 0xFFFFu, y0 = tile.origin >> 16;
+    const auto size = static_cast<std::uint32_t>(prep.tile_size);
     std::array<std::uint32_t, 5> acc{};
-    for (std::uint32_t v = y0; v < std::min(y0 + kTileSize, vw.height); ++v) {
-      for (std::uint32_t u = x0; u < std::min(x0 + kTileSize, vw.width); ++u) {
+    for (std::uint32_t v = y0; v < std::min(y0 + size, vw.height); ++v) {
+      for (std::uint32_t u = x0; u < std::min(x0 + size, vw.width); ++u) {
         float s;
         std::uint32_t e;
         kernel::NearestHit(prep, tile, u, v, s, e);
@@ -53,7 +54,7 @@ std::vector<std::uint32_t> ScoreTilesCpu(const PreparedBatch& prep, std::span<co
 std::vector<ViewScore> CpuEngine::Score(const Batch& batch, BatchStats* stats) {
   CheckLevel(batch.level);
   const auto level = static_cast<std::size_t>(batch.level);
-  const PreparedBatch prep = PrepareBatch(batch, level_views_[level], false, ReferenceCached(batch));
+  const PreparedBatch prep = PrepareBatch(batch, level_views_[level], false, ReferenceCached(batch), tile_size_);
   if (stats) *stats = prep.stats;
   const auto partials = ScoreTilesCpu(prep, level_view_records_[level], light_records_,
                                       static_cast<float>(lighting_.ambient), *images_, batch.level);
@@ -81,8 +82,9 @@ std::vector<Render> CpuEngine::RenderViews(std::span<const Ellipsoid> ellipsoids
     const TileRecord& tile = prep.tiles[t];
     const ViewRecord& vw = records[tile.candidate_view % V];
     const std::uint32_t x0 = tile.origin & 0xFFFFu, y0 = tile.origin >> 16;
-    for (std::uint32_t v = y0; v < std::min(y0 + kTileSize, vw.height); ++v)
-      for (std::uint32_t u = x0; u < std::min(x0 + kTileSize, vw.width); ++u) {
+    const auto size = static_cast<std::uint32_t>(prep.tile_size);
+    for (std::uint32_t v = y0; v < std::min(y0 + size, vw.height); ++v)
+      for (std::uint32_t u = x0; u < std::min(x0 + size, vw.width); ++u) {
         float s;
         std::uint32_t e;
         kernel::NearestHit(prep, tile, u, v, s, e);

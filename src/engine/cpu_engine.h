@@ -10,6 +10,7 @@ namespace ellitrack::engine {
 
 class CpuEngine final : public Engine {
  public:
+  CpuEngine() { tile_size_ = 8; }  // finer culling; the tiles are split among threads anyway
   std::vector<ViewScore> Score(const Batch& batch, BatchStats* stats = nullptr) override;
   std::vector<Render> RenderViews(std::span<const Ellipsoid> ellipsoids, std::uint64_t active_segments,
                                   int level) override;

@@ -129,7 +129,7 @@ PreparedBatch Engine::PrepareRender(std::span<const Ellipsoid> ellipsoids, std::
   if (images_) CheckLevel(level);
   if (level < 0 || level >= kMaxLevels) throw InvalidArgument("pyramid level out of range");
   const Batch batch{1, ellipsoids, active_segments, level, true};
-  return PrepareBatch(batch, level_views_.at(static_cast<std::size_t>(level)), /*all_tiles=*/true);
+  return PrepareBatch(batch, level_views_.at(static_cast<std::size_t>(level)), /*all_tiles=*/true, false, tile_size_);
 }
 
 std::size_t Engine::PixelCount(int level) const {

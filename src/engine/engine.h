@@ -38,6 +38,8 @@ class Engine {
 
   virtual std::string name() const = 0;
   int num_views() const { return static_cast<int>(views_.size()); }
+  // Pixels per tile side of this engine's batches (batch_prep.h; 8 or 16).
+  int tile_size() const { return tile_size_; }
   const View& view(int v, int level = 0) const { return level_views_.at(static_cast<std::size_t>(level)).at(static_cast<std::size_t>(v)); }
 
  protected:
@@ -64,6 +66,7 @@ class Engine {
   std::vector<Render> UnpackRenders(int level, const std::uint32_t* model, const std::uint32_t* segment,
                                     const std::uint32_t* masked) const;
 
+  int tile_size_ = kDefaultTileSize;  // set once by the derived engine's constructor
   std::vector<View> views_;
   std::vector<std::vector<View>> level_views_;               // [level][view]
   std::vector<std::vector<ViewRecord>> level_view_records_;  // [level][view]

@@ -23,6 +23,11 @@ std::string MiB(std::size_t bytes) { return std::to_string((bytes + (1u << 20) -
 
 GpuEngine::GpuEngine(VulkanContext& context, const GpuEngineOptions& options)
     : context_(context), options_(options) {
+  // 8-pixel tiles where a subgroup has at most 8 lanes (one subgroup per
+  // tile, finer culling: lavapipe), else 16 (a workgroup of 32 fills a warp).
+  tile_size_ = options_.tile_size ? options_.tile_size : (context_.subgroup_size() <= 8 ? 8 : 16);
+  if (tile_size_ != 8 && tile_size_ != 16)
+    throw InvalidArgument("GPU engine: tile size must be 8 or 16, not " + std::to_string(tile_size_));
   const auto& limits = context_.properties().limits;
   window_records_ = static_cast<std::uint32_t>(
       std::min<std::uint64_t>(limits.maxUniformBufferRange, kMaxProjectedPerChunk * sizeof(ProjectedRecord)) /
@@ -56,12 +61,15 @@ void GpuEngine::OnSceneChanged() {
   // Score and render pipelines are specialised on the number of lights.
   const auto num_lights = static_cast<std::uint32_t>(light_records_.size());
   if (num_lights != pipeline_lights_) {
-    const std::array<std::uint32_t, 1> spec{num_lights};
+    // Specialisation: the light count, then the workgroup size (tile x tile/8).
+    const auto tile = static_cast<std::uint32_t>(tile_size_);
+    const std::array<std::uint32_t, 3> spec{num_lights, tile, tile / 8};
+    const std::array<std::uint32_t, 3> render_spec{num_lights, tile, tile};
     score_pipeline_ = std::make_unique<ComputePipeline>(
         context_, shaders::ScoreTiles(),
         std::span<const VkDescriptorType>(binding_types_.data(), kCommonBindings + 1), sizeof(Push), spec);
     render_pipeline_ =
-        std::make_unique<ComputePipeline>(context_, shaders::Render(), binding_types_, sizeof(Push), spec);
+        std::make_unique<ComputePipeline>(context_, shaders::Render(), binding_types_, sizeof(Push), render_spec);
     pipeline_lights_ = num_lights;
   }
   std::vector<LightRecord> lights = light_records_;
@@ -153,7 +161,7 @@ void GpuEngine::UploadBatch(const PreparedBatch& prep, int level, std::size_t ex
 std::vector<ViewScore> GpuEngine::Score(const Batch& batch, BatchStats* stats) {
   CheckLevel(batch.level);
   const PreparedBatch prep =
-      PrepareBatch(batch, level_views_[static_cast<std::size_t>(batch.level)], false, ReferenceCached(batch));
+      PrepareBatch(batch, level_views_[static_cast<std::size_t>(batch.level)], false, ReferenceCached(batch), tile_size_);
   if (stats) *stats = prep.stats;
   const std::size_t nv = prep.view_tile_begin.size() - 1;
   UploadBatch(prep, batch.level, nv * 10 * sizeof(std::uint32_t));

@@ -114,6 +114,7 @@ TEST_CASE("Malformed batches are rejected", "[engine][prep]") {
   const auto views = synthetic::RingOfViews(1, {0, 0, 1}, 4.0, 0.5, 64, 48, 40.0);
   std::vector<Ellipsoid> one{MakeEllipsoid({0, 0, 1}, glm::dmat3(1.0), {0.1, 0.1, 0.1}, {1, 0, 0}, 0)};
   CHECK_THROWS_AS(PrepareBatch(Batch{0, one}, views), InvalidArgument);
+  CHECK_THROWS_WITH(PrepareBatch(Batch{1, one}, views, false, false, 12), Catch::Contains("tile size"));
   CHECK_THROWS_AS(PrepareBatch(Batch{1, one}, std::span<const View>{}), InvalidArgument);
   one[0].linear[1][1] = std::numeric_limits<double>::infinity();
   CHECK_THROWS_WITH(PrepareBatch(Batch{1, one}, views), Catch::Contains("non-finite"));

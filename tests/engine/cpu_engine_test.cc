@@ -47,8 +47,8 @@ TEST_CASE("Background term: score equals whole-image difference of model-over-ba
   for (const TileRecord& tile : prep.tiles) {
     const ViewRecord& vw = records[tile.candidate_view % 3];
     const std::uint32_t x0 = tile.origin & 0xFFFFu, y0 = tile.origin >> 16;
-    for (std::uint32_t v = y0; v < std::min<std::uint32_t>(y0 + kTileSize, vw.height); ++v)
-      for (std::uint32_t u = x0; u < std::min<std::uint32_t>(x0 + kTileSize, vw.width); ++u) {
+    for (std::uint32_t v = y0; v < std::min<std::uint32_t>(y0 + prep.tile_size, vw.height); ++v)
+      for (std::uint32_t u = x0; u < std::min<std::uint32_t>(x0 + prep.tile_size, vw.width); ++u) {
         float s;
         std::uint32_t e;
         kernel::NearestHit(prep, tile, u, v, s, e);

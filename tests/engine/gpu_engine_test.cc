@@ -44,7 +44,10 @@ void RequireClose(const std::vector<ViewScore>& gpu, const std::vector<ViewScore
 }
 
 TEST_CASE("GPU scores match the CPU twin on random scenes at every level", "[engine][gpu]") {
-  GpuEngine gpu(TestContext());
+  // Both tile sizes (the twin uses 8): tiling changes the work, not the masks.
+  const int tile = GENERATE(8, 16);
+  GpuEngine gpu(TestContext(), GpuEngineOptions{.tile_size = tile});
+  REQUIRE(gpu.tile_size() == tile);
   CpuEngine cpu;
   for (std::uint32_t seed : {1u, 2u, 3u}) {
     const auto scene = MakeTestScene(seed);
@@ -65,7 +68,8 @@ TEST_CASE("GPU scores match the CPU twin on random scenes at every level", "[eng
 }
 
 TEST_CASE("GPU renders match the CPU twin per pixel", "[engine][gpu]") {
-  GpuEngine gpu(TestContext());
+  const int tile = GENERATE(8, 16);
+  GpuEngine gpu(TestContext(), GpuEngineOptions{.tile_size = tile});
   CpuEngine cpu;
   const auto scene = MakeTestScene(7);
   SetUpBoth(gpu, cpu, scene, scene.lighting, /*background=*/true);
