@@ -53,12 +53,21 @@ KinematicState ComputeKinematics(const BodyModel& model, const Pose& pose) {
   };
   st.world_from_segment[0] = Rigid3{apply_joint(RootRotationJoint(), glm::dmat3(1.0), 3, root_pos), root_pos};
 
-  for (int s : TopologicalOrder(model)) {
-    if (s == 0) continue;
+  auto place = [&](int s) {
     const Segment& seg = model.segments[s];
     const Rigid3& parent = st.world_from_segment[seg.parent];
     const glm::dvec3 centre = parent * seg.joint.offset;
     st.world_from_segment[s] = Rigid3{apply_joint(seg.joint, parent.rotation, JointDofIndex(s), centre), centre};
+  };
+  // Parents before children: index order when every parent has a smaller
+  // index (the usual file order; no allocation), else the topological order.
+  bool index_order = true;
+  for (int s = 1; s < model.SegmentCount() && index_order; ++s) index_order = model.segments[s].parent < s;
+  if (index_order) {
+    for (int s = 1; s < model.SegmentCount(); ++s) place(s);
+  } else {
+    for (int s : TopologicalOrder(model))
+      if (s != 0) place(s);
   }
   return st;
 }

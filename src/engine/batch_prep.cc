@@ -218,6 +218,12 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
   }
   // Tile-space boxes of the drawn ellipsoids of each candidate-view: e, tx0, ty0, tx1, ty1.
   std::vector<std::vector<int>> boxes_of(N * V);
+  // Incremental batches, per view of the reference: whether each ellipsoid
+  // was projected, and where its box is in boxes_of (-1: none). A candidate's
+  // ellipsoid equal to the reference's takes its record and box from there
+  // (the same computation, done once).
+  std::vector<std::vector<std::uint8_t>> ref_projected(out.incremental ? V : 0, std::vector<std::uint8_t>(E, 0));
+  std::vector<std::vector<int>> ref_box(out.incremental ? V : 0, std::vector<int>(E, -1));
 
   auto process = [&](std::size_t cv) {
     const std::size_t cand = cv / V, vi = cv % V;
@@ -225,14 +231,24 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
     const int tiles_x = out.tiles_x[vi];
     const int tiles_y = out.tiles_y[vi];
     std::vector<int>& boxes = boxes_of[cv];
+    const bool is_reference = out.incremental && cand == 0;
     for (std::size_t e = 0; e < E; ++e) {
       const Ellipsoid& ell = batch.ellipsoids[cand * E + e];
       ProjectedRecord& rec = out.projected[cv * E + e];
+      if (out.incremental && cand > 0 && ell == batch.ellipsoids[e]) {  // unchanged: the reference's
+        rec = out.projected[vi * E + e];
+        if (ref_projected[vi][e])
+          brute[cv] += static_cast<std::uint64_t>(view.width) * static_cast<std::uint64_t>(view.height);
+        if (const int k = ref_box[vi][e]; k >= 0)
+          boxes.insert(boxes.end(), boxes_of[vi].begin() + k, boxes_of[vi].begin() + k + 5);
+        continue;
+      }
       rec = ProjectedRecord{};
       rec.shade = MakeShadeRecord(ell);
       if (ell.segment >= 64 || !((batch.active_segments >> ell.segment) & 1u)) continue;
       int bb[4];
       if (!ProjectEllipsoid(ell, view, rec, bb)) continue;
+      if (is_reference) ref_projected[vi][e] = 1;
       brute[cv] += static_cast<std::uint64_t>(view.width) * static_cast<std::uint64_t>(view.height);
       if (!batch.culling) {
         bb[0] = 0, bb[1] = 0, bb[2] = view.width - 1, bb[3] = view.height - 1;
@@ -240,36 +256,57 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
       bb[0] = std::max(bb[0], 0), bb[1] = std::max(bb[1], 0);
       bb[2] = std::min(bb[2], view.width - 1), bb[3] = std::min(bb[3], view.height - 1);
       if (bb[0] > bb[2] || bb[1] > bb[3]) continue;  // off-image
+      if (is_reference) ref_box[vi][e] = static_cast<int>(boxes.size());
       boxes.insert(boxes.end(), {static_cast<int>(e), bb[0] / tile_size, bb[1] / tile_size, bb[2] / tile_size,
                                  bb[3] / tile_size});
     }
+    if (out.reference_cached && cand == 0) return;  // its sums are known: no tiles
+    // The tile rectangle worth visiting: every tile (all_tiles), else the
+    // boxes' union (with the reference's, whose tiles an incremental
+    // candidate may change): per-tile work stays proportional to the body,
+    // not to the image.
+    const bool compare_reference = out.incremental && cand > 0;
+    int rx0 = tiles_x, ry0 = tiles_y, rx1 = -1, ry1 = -1;
+    if (all_tiles) {
+      rx0 = 0, ry0 = 0, rx1 = tiles_x - 1, ry1 = tiles_y - 1;
+    } else {
+      auto extend = [&](const std::vector<int>& b) {
+        for (std::size_t i = 0; i < b.size(); i += 5)
+          rx0 = std::min(rx0, b[i + 1]), ry0 = std::min(ry0, b[i + 2]), rx1 = std::max(rx1, b[i + 3]),
+          ry1 = std::max(ry1, b[i + 4]);
+      };
+      extend(boxes);
+      if (compare_reference) extend(boxes_of[vi]);
+    }
+    if (rx1 < rx0) return;  // nothing drawn
+    const int rw = rx1 - rx0 + 1, rh = ry1 - ry0 + 1;
+    auto local = [&](int tx, int ty) { return static_cast<std::size_t>((ty - ry0) * rw + (tx - rx0)); };
     // Incremental candidates: mark the tiles an ellipsoid that differs from
     // the reference's touches, in this pose or in the reference's.
     std::vector<std::uint8_t> changed_tile;
-    if (out.incremental && cand > 0) {
-      changed_tile.assign(static_cast<std::size_t>(tiles_x * tiles_y), 0);
+    if (compare_reference) {
+      changed_tile.assign(static_cast<std::size_t>(rw * rh), 0);
       std::vector<std::uint8_t> changed(E, 0);
       for (std::size_t e = 0; e < E; ++e) changed[e] = !(batch.ellipsoids[cand * E + e] == batch.ellipsoids[e]);
       auto mark = [&](const std::vector<int>& b) {
         for (std::size_t i = 0; i < b.size(); i += 5)
           if (changed[static_cast<std::size_t>(b[i])])
             for (int ty = b[i + 2]; ty <= b[i + 4]; ++ty)
-              for (int tx = b[i + 1]; tx <= b[i + 3]; ++tx) changed_tile[static_cast<std::size_t>(ty * tiles_x + tx)] = 1;
+              for (int tx = b[i + 1]; tx <= b[i + 3]; ++tx) changed_tile[local(tx, ty)] = 1;
       };
       mark(boxes);
       mark(boxes_of[vi]);  // the reference in this view
     }
     // Count per tile, then emit tiles in row-major order with ascending lists.
-    std::vector<std::uint32_t> count(static_cast<std::size_t>(tiles_x * tiles_y), 0);
+    std::vector<std::uint32_t> count(static_cast<std::size_t>(rw * rh), 0);
     for (std::size_t i = 0; i < boxes.size(); i += 5)
       for (int ty = boxes[i + 2]; ty <= boxes[i + 4]; ++ty)
-        for (int tx = boxes[i + 1]; tx <= boxes[i + 3]; ++tx) ++count[static_cast<std::size_t>(ty * tiles_x + tx)];
+        for (int tx = boxes[i + 1]; tx <= boxes[i + 3]; ++tx) ++count[local(tx, ty)];
     std::vector<std::int64_t> tile_of(count.size(), -1);
     std::uint32_t offset = 0;
-    for (int ty = 0; ty < tiles_y; ++ty)
-      for (int tx = 0; tx < tiles_x; ++tx) {
-        const std::size_t t = static_cast<std::size_t>(ty * tiles_x + tx);
-        if (out.reference_cached && cand == 0) continue;  // its sums are known
+    for (int ty = ry0; ty <= ry1; ++ty)
+      for (int tx = rx0; tx <= rx1; ++tx) {
+        const std::size_t t = local(tx, ty);
         if (!changed_tile.empty() ? !changed_tile[t] : (count[t] == 0 && !all_tiles)) continue;
         tile_of[t] = static_cast<std::int64_t>(tiles[cv].size());
         const std::uint32_t w = static_cast<std::uint32_t>(std::min(tile_size, view.width - tx * tile_size));
@@ -285,8 +322,9 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
     for (std::size_t i = 0; i < boxes.size(); i += 5)
       for (int ty = boxes[i + 2]; ty <= boxes[i + 4]; ++ty)
         for (int tx = boxes[i + 1]; tx <= boxes[i + 3]; ++tx) {
-          if (tile_of[static_cast<std::size_t>(ty * tiles_x + tx)] < 0) continue;  // unchanged tile
-          TileRecord& tr = tiles[cv][static_cast<std::size_t>(tile_of[static_cast<std::size_t>(ty * tiles_x + tx)])];
+          const std::int64_t k = tile_of[local(tx, ty)];
+          if (k < 0) continue;  // unchanged tile
+          TileRecord& tr = tiles[cv][static_cast<std::size_t>(k)];
           lists[cv][tr.list_offset + tr.list_count++] = static_cast<std::uint32_t>(cv * E + static_cast<std::size_t>(boxes[i]));
         }
   };

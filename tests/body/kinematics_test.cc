@@ -130,3 +130,34 @@ TEST_CASE("VerticalExtent of a sphere and a tilted ellipsoid", "[body][kinematic
   const auto lying = ellitrack::MakeEllipsoid({0, 0, 0}, RootRotation(0, Radians(90), 0), {1, 1, 2}, {}, 0);
   CHECK(VerticalExtent({lying})[1] == Approx(1.0));
 }
+
+TEST_CASE("Segment order in the file does not change the kinematics", "[body][kinematics]") {
+  // Reverse segments 1..N-1, so children come before their parents.
+  const Fixture f;
+  const int n = f.model.SegmentCount();
+  BodyModel reversed = f.model;
+  auto moved = [n](int s) { return s == 0 ? 0 : n - s; };
+  for (int s = 1; s < n; ++s) {
+    reversed.segments[static_cast<std::size_t>(moved(s))] = f.model.segments[static_cast<std::size_t>(s)];
+    reversed.segments[static_cast<std::size_t>(moved(s))].parent = moved(f.model.segments[static_cast<std::size_t>(s)].parent);
+  }
+  REQUIRE(reversed.segments[1].parent > 1);  // a child before its parent
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> angle(-40.0, 40.0);
+  Pose pose = ZeroPose(f.model);
+  for (std::size_t d = 3; d < pose.dof.size(); ++d) pose.dof[d] = angle(rng);
+  pose.dof[0] = 0.3;
+  Pose pose_r = pose;
+  for (int s = 1; s < n; ++s)
+    for (int a = 0; a < kAnglesPerJoint; ++a)
+      pose_r.dof[static_cast<std::size_t>(JointDofIndex(moved(s)) + a)] = pose.dof[static_cast<std::size_t>(JointDofIndex(s) + a)];
+  const std::vector<ellitrack::Rigid3> a = SegmentTransforms(f.model, pose);
+  const std::vector<ellitrack::Rigid3> b = SegmentTransforms(reversed, pose_r);
+  for (int s = 0; s < n; ++s) {
+    INFO("segment " << f.model.segments[static_cast<std::size_t>(s)].name);
+    const ellitrack::Rigid3& x = a[static_cast<std::size_t>(s)];
+    const ellitrack::Rigid3& y = b[static_cast<std::size_t>(moved(s))];
+    CHECK(x.translation == y.translation);
+    CHECK(x.rotation == y.rotation);
+  }
+}
