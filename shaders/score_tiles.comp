@@ -14,9 +14,14 @@
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #include "raycast.glsl"
 
-// Workgroup = one tile: tile x tile/8 invocations (specialisation constants
-// 1 and 2, set by the engine: 8 x 1 or 16 x 2; batch_prep.h kDefaultTileSize).
+// A workgroup scores kTilesPerGroup tiles, each tile x tile/8 invocations
+// (kRowGroups = tile/8 columns of 8 rows per lane column): 8 x 4 for four 8x8
+// tiles, 16 x 2 for one 16x16 tile (specialisation constants set by the
+// engine; batch_prep.h kDefaultTileSize). Each tile's invocations form whole
+// subgroups (8-pixel tiles are used only where subgroups have <= 8 lanes).
 layout(local_size_x_id = 1, local_size_y_id = 2) in;
+layout(constant_id = 3) const uint kTilesPerGroup = 1u;
+layout(constant_id = 4) const uint kRowGroups = 2u;
 
 // Zeroed by the host before the dispatch; each subgroup adds its sums.
 layout(std430, binding = 9) buffer Partials { uint partials[]; };
@@ -56,8 +61,9 @@ const uint kNone = 0xFFFFFFFFu;
   }
 
 void main() {
-  uint local_tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-  if (local_tile >= pc.num_tiles) return;  // uniform per workgroup
+  uint slot = gl_LocalInvocationID.y / kRowGroups;  // this invocation's tile in the workgroup
+  uint local_tile = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * kTilesPerGroup + slot;
+  if (local_tile >= pc.num_tiles) return;  // uniform per tile (no barriers follow)
   uint tile_index = pc.tile_base + local_tile;
   // Every invocation reads the same tile; broadcasting marks the values
   // subgroup-uniform so loops over the tile's list run in uniform control
@@ -69,7 +75,7 @@ void main() {
   tile.list_count = subgroupBroadcastFirst(tile.list_count);
   ViewRecord vw = views[tile.candidate_view % pc.num_views];
   uint u = (tile.origin & 0xFFFFu) + gl_LocalInvocationID.x;
-  uint v0 = (tile.origin >> 16) + gl_LocalInvocationID.y * 8u;
+  uint v0 = (tile.origin >> 16) + (gl_LocalInvocationID.y % kRowGroups) * 8u;
   float fu = float(u);
 
   float best_s0 = kNoHit, best_s1 = kNoHit, best_s2 = kNoHit, best_s3 = kNoHit;

@@ -63,7 +63,8 @@ void GpuEngine::OnSceneChanged() {
   if (num_lights != pipeline_lights_) {
     // Specialisation: the light count, then the workgroup size (tile x tile/8).
     const auto tile = static_cast<std::uint32_t>(tile_size_);
-    const std::array<std::uint32_t, 3> spec{num_lights, tile, tile / 8};
+    const std::uint32_t per_group = static_cast<std::uint32_t>(ScoreTilesPerGroup());
+    const std::array<std::uint32_t, 5> spec{num_lights, tile, tile / 8 * per_group, per_group, tile / 8};
     const std::array<std::uint32_t, 3> render_spec{num_lights, tile, tile};
     score_pipeline_ = std::make_unique<ComputePipeline>(
         context_, shaders::ScoreTiles(),
@@ -108,7 +109,7 @@ std::array<Buffer*, GpuEngine::kCommonBindings> GpuEngine::CommonBindings(int le
 }
 
 void GpuEngine::RecordChunkedDispatches(VkCommandBuffer cmd, const ComputePipeline& pipeline,
-                                        const PreparedBatch& prep) const {
+                                        const PreparedBatch& prep, int tiles_per_group) const {
   for (const RecordChunk& chunk : PlanRecordChunks(prep, window_records_, window_align_)) {
     const Push push{chunk.tile_end - chunk.tile_begin,
                     chunk.tile_begin,
@@ -117,7 +118,8 @@ void GpuEngine::RecordChunkedDispatches(VkCommandBuffer cmd, const ComputePipeli
                     static_cast<float>(lighting_.ambient),
                     images_ && images_->has_background() ? 1u : 0u};
     const std::uint32_t offset = chunk.record_base * static_cast<std::uint32_t>(sizeof(ProjectedRecord));
-    pipeline.Dispatch(cmd, push.num_tiles, &push, std::span<const std::uint32_t>(&offset, 1));
+    const auto per = static_cast<std::uint32_t>(tiles_per_group);
+    pipeline.Dispatch(cmd, (push.num_tiles + per - 1) / per, &push, std::span<const std::uint32_t>(&offset, 1));
   }
 }
 
@@ -179,7 +181,7 @@ std::vector<ViewScore> GpuEngine::Score(const Batch& batch, BatchStats* stats) {
   if (!prep.incremental) reduce_pipeline_->Bind(reduce_bindings);  // incremental: summed on the host
   const auto nv32 = static_cast<std::uint32_t>(nv);
   context_.Submit([&](VkCommandBuffer cmd) {
-    RecordChunkedDispatches(cmd, *score_pipeline_, prep);
+    RecordChunkedDispatches(cmd, *score_pipeline_, prep, ScoreTilesPerGroup());
     ComputeBarrier(cmd);
     if (!prep.incremental) reduce_pipeline_->Dispatch(cmd, (nv32 + 63) / 64, &nv32);
     ComputeBarrier(cmd);
@@ -217,7 +219,7 @@ std::vector<Render> GpuEngine::RenderViews(std::span<const Ellipsoid> ellipsoids
   ranges[1] = window_records_ * sizeof(ProjectedRecord);
   render_pipeline_->Bind(bindings, ranges);
   context_.Submit([&](VkCommandBuffer cmd) {
-    RecordChunkedDispatches(cmd, *render_pipeline_, prep);
+    RecordChunkedDispatches(cmd, *render_pipeline_, prep, 1);
     ComputeBarrier(cmd);
   });
   return UnpackRenders(level, render_model_.as<const std::uint32_t>(), render_segment_.as<const std::uint32_t>(),

@@ -48,8 +48,13 @@ class GpuEngine final : public Engine {
   // Buffers of bindings 0..9 for a batch at `level`; `pixels` sizes the
   // stand-ins used when no images are set.
   std::array<Buffer*, kCommonBindings> CommonBindings(int level, std::size_t pixels);
-  // Records one dispatch of `pipeline` per record chunk of `prep`.
-  void RecordChunkedDispatches(VkCommandBuffer cmd, const ComputePipeline& pipeline, const PreparedBatch& prep) const;
+  // Records one dispatch of `pipeline` per record chunk of `prep`, each
+  // workgroup covering `tiles_per_group` consecutive tiles.
+  void RecordChunkedDispatches(VkCommandBuffer cmd, const ComputePipeline& pipeline, const PreparedBatch& prep,
+                               int tiles_per_group) const;
+  // Tiles per score_tiles.comp workgroup: four 8x8 tiles (32 invocations,
+  // fewer workgroups to launch) or one 16x16 tile.
+  int ScoreTilesPerGroup() const { return tile_size_ == 8 ? 4 : 1; }
   std::uint32_t pipeline_lights_ = ~0u;  // light count the score/render pipelines were built for
   std::uint32_t window_records_ = 0;  // projected records per uniform-buffer window
   std::uint32_t window_align_ = 1;    // window start alignment, records
