@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <map>
 #include <memory>
 #include <optional>
@@ -111,6 +112,48 @@ nlohmann::json Settings(const Session& s, const SessionInputs& in, const io::Fra
           {"lighting", {{"ambient", lighting.ambient}, {"lights", lights}}},
           {"schedule", s.schedule_text}};
 }
+
+// Reads frames one ahead on a background thread: while frame f is tracked,
+// frame f + 1 is read, undistorted and packed into its pyramid. The inputs
+// are used only by that thread while a read is pending (Get waits for it
+// first), so their readers need no locking. A read's error (missing or
+// unreadable frame) is thrown by the Get that asks for that frame, at the
+// same point of the run as without reading ahead.
+class FramePrefetcher {
+ public:
+  FramePrefetcher(SessionInputs& inputs, int end_frame) : inputs_(inputs), end_(end_frame) {}  // borrows inputs
+  ~FramePrefetcher() {
+    if (next_.valid()) next_.wait();
+  }
+  FramePrefetcher(const FramePrefetcher&) = delete;
+  FramePrefetcher& operator=(const FramePrefetcher&) = delete;
+
+  std::shared_ptr<const engine::FrameImages> Get(int frame) {
+    std::shared_ptr<const engine::FrameImages> images;
+    if (next_.valid() && next_frame_ == frame) {
+      images = next_.get();
+    } else {
+      if (next_.valid()) next_.wait();  // a read ahead of another frame: let it finish, unused
+      next_ = {};
+      images = Load(frame);
+    }
+    if (frame + 1 < end_) {
+      next_frame_ = frame + 1;
+      next_ = std::async(std::launch::async, [this, f = frame + 1] { return Load(f); });
+    }
+    return images;
+  }
+
+ private:
+  std::shared_ptr<const engine::FrameImages> Load(int frame) {
+    return std::make_shared<const engine::FrameImages>(inputs_.views(), inputs_.ReadFrame(frame), inputs_.backgrounds());
+  }
+
+  SessionInputs& inputs_;
+  int end_;
+  int next_frame_ = -1;
+  std::future<std::shared_ptr<const engine::FrameImages>> next_;
+};
 
 nlohmann::json FrameExtra(const FrameResult& r) {
   nlohmann::json stage_s = nlohmann::json::object(), level_s = nlohmann::json::object();
@@ -278,7 +321,8 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
   seq.track.score = s.score;
   seq.prediction = s.prediction;
   std::shared_ptr<const engine::FrameImages> current;
-  double read_s = 0.0;  // reading, undistorting and packing the current frame
+  FramePrefetcher prefetch(in, range.end);
+  double read_s = 0.0;  // waiting for the current frame's images (read ahead while the previous one was tracked)
   const auto track_start = Clock::now();
   const int total = range.end - first;
   for (int f = first; f < range.end; ++f) {
@@ -287,7 +331,7 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
         *engine.engine, s.model, s.schedule, initial, seq,
         [&](int frame) {
           const auto t0 = Clock::now();
-          current = std::make_shared<engine::FrameImages>(in.views(), in.ReadFrame(frame), in.backgrounds());
+          current = prefetch.Get(frame);
           read_s = Seconds(t0);
           return current;
         },

@@ -7,7 +7,9 @@
 //                                  as TOML text), device, per frame: score,
 //                                  evaluations, wall_s (the search), stage_s
 //                                  {stage: s}, level_s {level: s}, read_s
-//                                  (read + undistort + pyramid), write_s
+//                                  (waiting for the frame's read + undistort +
+//                                  pyramid, done on a background thread while
+//                                  the previous frame was tracked), write_s
 //   images/<camera>/<frame>_model.png, <frame>_target.png
 //                                  (target through the model mask), for the
 //                                  frames of output.images
