@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <glm/gtc/matrix_access.hpp>
@@ -183,6 +184,36 @@ std::vector<LightRecord> MakeLightRecords(const Lighting& lighting) {
   return out;
 }
 
+namespace {
+
+// Whether the covered region of `r` (q >= 0, pixel coordinates) may reach
+// the pixel-centre rectangle [u0, u1] x [v0, v1], conservatively: the
+// rectangle is widened by a pixel and q's maximum over it (q is concave:
+// at the centre when inside, else on an edge) compared with a small
+// negative margin, so float rounding in the shaders never drops a covered
+// pixel. A conic that is not a bounded ellipse always may.
+bool EllipseMayTouch(const ProjectedRecord& r, double u0, double v0, double u1, double v1) {
+  const double a = r.a, b = r.b, c = r.c, f = r.f, uc = r.uc, vc = r.vc;
+  if (!(a < 0 && c < 0 && 4 * a * c - b * b > 0)) return true;
+  const double x0 = u0 - 1 - uc, x1 = u1 + 1 - uc, y0 = v0 - 1 - vc, y1 = v1 + 1 - vc;
+  if (x0 <= 0 && 0 <= x1 && y0 <= 0 && 0 <= y1) return true;
+  auto q = [&](double x, double y) { return a * x * x + b * x * y + c * y * y + f; };
+  double best = -std::numeric_limits<double>::infinity();
+  for (double x : {x0, x1}) best = std::max(best, q(x, std::clamp(-b * x / (2 * c), y0, y1)));
+  for (double y : {y0, y1}) best = std::max(best, q(std::clamp(-b * y / (2 * a), x0, x1), y));
+  return best >= -1e-6 * (std::abs(f) + 1.0);
+}
+
+// One drawn ellipsoid of a candidate-view: its tile bounding box and the
+// tiles (global index ty * tiles_x + tx) its ellipse may touch, cells[begin, end).
+struct Box {
+  std::uint32_t e;
+  int tx0, ty0, tx1, ty1;
+  std::uint32_t begin, end;
+};
+
+}  // namespace
+
 PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool all_tiles, bool reference_cached,
                            int tile_size) {
   if (tile_size != 8 && tile_size != 16) throw InvalidArgument("tile size must be 8 or 16, not " + std::to_string(tile_size));
@@ -216,12 +247,13 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
     out.tiles_x.push_back((view.width + tile_size - 1) / tile_size);
     out.tiles_y.push_back((view.height + tile_size - 1) / tile_size);
   }
-  // Tile-space boxes of the drawn ellipsoids of each candidate-view: e, tx0, ty0, tx1, ty1.
-  std::vector<std::vector<int>> boxes_of(N * V);
+  // Per candidate-view: the drawn ellipsoids' boxes and the tiles they may touch.
+  std::vector<std::vector<Box>> boxes_of(N * V);
+  std::vector<std::vector<std::uint32_t>> cells_of(N * V);
   // Incremental batches, per view of the reference: whether each ellipsoid
-  // was projected, and where its box is in boxes_of (-1: none). A candidate's
-  // ellipsoid equal to the reference's takes its record and box from there
-  // (the same computation, done once).
+  // was projected, and its box in boxes_of (-1: none). A candidate's
+  // ellipsoid equal to the reference's takes its record, box and tiles from
+  // there (the same computation, done once).
   std::vector<std::vector<std::uint8_t>> ref_projected(out.incremental ? V : 0, std::vector<std::uint8_t>(E, 0));
   std::vector<std::vector<int>> ref_box(out.incremental ? V : 0, std::vector<int>(E, -1));
 
@@ -230,7 +262,8 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
     const View& view = views[vi];
     const int tiles_x = out.tiles_x[vi];
     const int tiles_y = out.tiles_y[vi];
-    std::vector<int>& boxes = boxes_of[cv];
+    std::vector<Box>& boxes = boxes_of[cv];
+    std::vector<std::uint32_t>& cells = cells_of[cv];
     const bool is_reference = out.incremental && cand == 0;
     for (std::size_t e = 0; e < E; ++e) {
       const Ellipsoid& ell = batch.ellipsoids[cand * E + e];
@@ -239,8 +272,14 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
         rec = out.projected[vi * E + e];
         if (ref_projected[vi][e])
           brute[cv] += static_cast<std::uint64_t>(view.width) * static_cast<std::uint64_t>(view.height);
-        if (const int k = ref_box[vi][e]; k >= 0)
-          boxes.insert(boxes.end(), boxes_of[vi].begin() + k, boxes_of[vi].begin() + k + 5);
+        if (const int k = ref_box[vi][e]; k >= 0) {
+          Box b = boxes_of[vi][static_cast<std::size_t>(k)];
+          const std::vector<std::uint32_t>& ref_cells = cells_of[vi];
+          const auto begin = static_cast<std::uint32_t>(cells.size());
+          cells.insert(cells.end(), ref_cells.begin() + b.begin, ref_cells.begin() + b.end);
+          b.begin = begin, b.end = static_cast<std::uint32_t>(cells.size());
+          boxes.push_back(b);
+        }
         continue;
       }
       rec = ProjectedRecord{};
@@ -256,9 +295,20 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
       bb[0] = std::max(bb[0], 0), bb[1] = std::max(bb[1], 0);
       bb[2] = std::min(bb[2], view.width - 1), bb[3] = std::min(bb[3], view.height - 1);
       if (bb[0] > bb[2] || bb[1] > bb[3]) continue;  // off-image
+      Box b{static_cast<std::uint32_t>(e), bb[0] / tile_size, bb[1] / tile_size, bb[2] / tile_size, bb[3] / tile_size,
+            static_cast<std::uint32_t>(cells.size()), 0};
+      for (int ty = b.ty0; ty <= b.ty1; ++ty)
+        for (int tx = b.tx0; tx <= b.tx1; ++tx) {
+          const double u0 = tx * tile_size, v0 = ty * tile_size;
+          const double u1 = std::min((tx + 1) * tile_size, view.width) - 1;
+          const double v1 = std::min((ty + 1) * tile_size, view.height) - 1;
+          if (!batch.culling || EllipseMayTouch(rec, u0, v0, u1, v1))
+            cells.push_back(static_cast<std::uint32_t>(ty * tiles_x + tx));
+        }
+      b.end = static_cast<std::uint32_t>(cells.size());
+      if (b.end == b.begin) continue;  // the box's corners only
       if (is_reference) ref_box[vi][e] = static_cast<int>(boxes.size());
-      boxes.insert(boxes.end(), {static_cast<int>(e), bb[0] / tile_size, bb[1] / tile_size, bb[2] / tile_size,
-                                 bb[3] / tile_size});
+      boxes.push_back(b);
     }
     if (out.reference_cached && cand == 0) return;  // its sums are known: no tiles
     // The tile rectangle worth visiting: every tile (all_tiles), else the
@@ -270,17 +320,20 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
     if (all_tiles) {
       rx0 = 0, ry0 = 0, rx1 = tiles_x - 1, ry1 = tiles_y - 1;
     } else {
-      auto extend = [&](const std::vector<int>& b) {
-        for (std::size_t i = 0; i < b.size(); i += 5)
-          rx0 = std::min(rx0, b[i + 1]), ry0 = std::min(ry0, b[i + 2]), rx1 = std::max(rx1, b[i + 3]),
-          ry1 = std::max(ry1, b[i + 4]);
+      auto extend = [&](const std::vector<Box>& bs) {
+        for (const Box& b : bs)
+          rx0 = std::min(rx0, b.tx0), ry0 = std::min(ry0, b.ty0), rx1 = std::max(rx1, b.tx1), ry1 = std::max(ry1, b.ty1);
       };
       extend(boxes);
       if (compare_reference) extend(boxes_of[vi]);
     }
     if (rx1 < rx0) return;  // nothing drawn
     const int rw = rx1 - rx0 + 1, rh = ry1 - ry0 + 1;
-    auto local = [&](int tx, int ty) { return static_cast<std::size_t>((ty - ry0) * rw + (tx - rx0)); };
+    auto local = [&](std::uint32_t cell) {
+      const int tx = static_cast<int>(cell % static_cast<std::uint32_t>(tiles_x));
+      const int ty = static_cast<int>(cell / static_cast<std::uint32_t>(tiles_x));
+      return static_cast<std::size_t>((ty - ry0) * rw + (tx - rx0));
+    };
     // Incremental candidates: mark the tiles an ellipsoid that differs from
     // the reference's touches, in this pose or in the reference's.
     std::vector<std::uint8_t> changed_tile;
@@ -288,25 +341,22 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
       changed_tile.assign(static_cast<std::size_t>(rw * rh), 0);
       std::vector<std::uint8_t> changed(E, 0);
       for (std::size_t e = 0; e < E; ++e) changed[e] = !(batch.ellipsoids[cand * E + e] == batch.ellipsoids[e]);
-      auto mark = [&](const std::vector<int>& b) {
-        for (std::size_t i = 0; i < b.size(); i += 5)
-          if (changed[static_cast<std::size_t>(b[i])])
-            for (int ty = b[i + 2]; ty <= b[i + 4]; ++ty)
-              for (int tx = b[i + 1]; tx <= b[i + 3]; ++tx) changed_tile[local(tx, ty)] = 1;
+      auto mark = [&](const std::vector<Box>& bs, const std::vector<std::uint32_t>& cs) {
+        for (const Box& b : bs)
+          if (changed[b.e])
+            for (std::uint32_t i = b.begin; i < b.end; ++i) changed_tile[local(cs[i])] = 1;
       };
-      mark(boxes);
-      mark(boxes_of[vi]);  // the reference in this view
+      mark(boxes, cells);
+      mark(boxes_of[vi], cells_of[vi]);  // the reference in this view
     }
     // Count per tile, then emit tiles in row-major order with ascending lists.
     std::vector<std::uint32_t> count(static_cast<std::size_t>(rw * rh), 0);
-    for (std::size_t i = 0; i < boxes.size(); i += 5)
-      for (int ty = boxes[i + 2]; ty <= boxes[i + 4]; ++ty)
-        for (int tx = boxes[i + 1]; tx <= boxes[i + 3]; ++tx) ++count[local(tx, ty)];
+    for (std::uint32_t cell : cells) ++count[local(cell)];
     std::vector<std::int64_t> tile_of(count.size(), -1);
     std::uint32_t offset = 0;
     for (int ty = ry0; ty <= ry1; ++ty)
       for (int tx = rx0; tx <= rx1; ++tx) {
-        const std::size_t t = local(tx, ty);
+        const std::size_t t = static_cast<std::size_t>((ty - ry0) * rw + (tx - rx0));
         if (!changed_tile.empty() ? !changed_tile[t] : (count[t] == 0 && !all_tiles)) continue;
         tile_of[t] = static_cast<std::int64_t>(tiles[cv].size());
         const std::uint32_t w = static_cast<std::uint32_t>(std::min(tile_size, view.width - tx * tile_size));
@@ -319,14 +369,13 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
         offset += count[t];
       }
     lists[cv].resize(offset);
-    for (std::size_t i = 0; i < boxes.size(); i += 5)
-      for (int ty = boxes[i + 2]; ty <= boxes[i + 4]; ++ty)
-        for (int tx = boxes[i + 1]; tx <= boxes[i + 3]; ++tx) {
-          const std::int64_t k = tile_of[local(tx, ty)];
-          if (k < 0) continue;  // unchanged tile
-          TileRecord& tr = tiles[cv][static_cast<std::size_t>(k)];
-          lists[cv][tr.list_offset + tr.list_count++] = static_cast<std::uint32_t>(cv * E + static_cast<std::size_t>(boxes[i]));
-        }
+    for (const Box& b : boxes)  // in ellipsoid order: lists ascend
+      for (std::uint32_t i = b.begin; i < b.end; ++i) {
+        const std::int64_t k = tile_of[local(cells[i])];
+        if (k < 0) continue;  // unchanged tile
+        TileRecord& tr = tiles[cv][static_cast<std::size_t>(k)];
+        lists[cv][tr.list_offset + tr.list_count++] = static_cast<std::uint32_t>(cv * E + b.e);
+      }
   };
   if (out.incremental) {  // the reference first: the others compare with its boxes
     ParallelFor(V, process);

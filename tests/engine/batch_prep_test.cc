@@ -3,6 +3,7 @@
 #include "engine/batch_prep.h"
 
 #include <cmath>
+#include <set>
 
 #include <catch2/catch.hpp>
 
@@ -92,6 +93,47 @@ TEST_CASE("Tiles list only overlapping ellipsoids, in ascending order", "[engine
   // Segment filter: only segment 3 drawn.
   const PreparedBatch one = PrepareBatch(Batch{2, two, 1u << 3}, views);
   for (std::uint32_t idx : one.lists) REQUIRE(two[idx % 10].segment == 3);
+}
+
+TEST_CASE("Tile lists hold every ellipsoid covering a pixel of the tile, and only ellipses near it", "[engine][prep]") {
+  // Thin, tilted ellipsoids: their bounding boxes are mostly empty.
+  std::mt19937 rng(17);
+  const auto views = synthetic::RingOfViews(3, {0, 0, 1}, 3.0, 0.5, 160, 120, 50.0);
+  const auto ells = synthetic::RandomEllipsoids(rng, 12, {0, 0, 1}, 0.4, 0.02, 0.3);
+  for (int tile : {8, 16}) {
+    INFO("tile " << tile);
+    const PreparedBatch prep = PrepareBatch(Batch{1, ells}, views, false, false, tile);
+    std::size_t listed = 0, box_tiles = 0, covering = 0;
+    for (std::size_t vi = 0; vi < views.size(); ++vi) {
+      const View& view = views[vi];
+      // Which (tile, ellipsoid) pairs the lists hold.
+      std::set<std::pair<std::size_t, std::uint32_t>> in_list;
+      for (std::uint32_t t = prep.view_tile_begin[vi]; t < prep.view_tile_begin[vi + 1]; ++t) {
+        const TileRecord& tr = prep.tiles[t];
+        const std::size_t index = (tr.origin >> 16) / tile * prep.tiles_x[vi] + (tr.origin & 0xFFFFu) / tile;
+        for (std::uint32_t i = 0; i < tr.list_count; ++i) in_list.insert({index, prep.lists[tr.list_offset + i]});
+      }
+      listed += in_list.size();
+      for (std::size_t e = 0; e < ells.size(); ++e) {
+        const ProjectedRecord& r = prep.projected[vi * ells.size() + e];
+        int bb[4];
+        ProjectedRecord probe{};
+        if (!ProjectEllipsoid(ells[e], view, probe, bb)) continue;
+        const int tx0 = std::max(bb[0], 0) / tile, tx1 = std::min(bb[2], view.width - 1) / tile;
+        const int ty0 = std::max(bb[1], 0) / tile, ty1 = std::min(bb[3], view.height - 1) / tile;
+        if (tx0 <= tx1 && ty0 <= ty1) box_tiles += static_cast<std::size_t>((tx1 - tx0 + 1) * (ty1 - ty0 + 1));
+        for (int v = 0; v < view.height; ++v)
+          for (int u = 0; u < view.width; ++u)
+            if (kernel::CoverAt(r, float(u) - r.uc, float(v) - r.vc) >= 0.0f) {
+              ++covering;
+              const std::size_t index = static_cast<std::size_t>(v / tile * prep.tiles_x[vi] + u / tile);
+              REQUIRE(in_list.count({index, static_cast<std::uint32_t>(vi * ells.size() + e)}) == 1);
+            }
+      }
+    }
+    CHECK(covering > 1000);
+    CHECK(listed * 10 < box_tiles * 9);  // the ellipse test drops empty corners of the boxes
+  }
 }
 
 TEST_CASE("View::AtLevel follows the pixel-centre convention", "[engine][prep]") {
