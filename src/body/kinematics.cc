@@ -1,6 +1,7 @@
 #include "body/kinematics.h"
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "body/rotation.h"
@@ -17,7 +18,9 @@ std::vector<int> TopologicalOrder(const BodyModel& model) {
   return order;
 }
 
-KinematicState ComputeKinematics(const BodyModel& model, const Pose& pose) {
+namespace {
+
+void CheckPose(const BodyModel& model, const Pose& pose) {
   if (static_cast<int>(pose.dof.size()) != model.DofCount()) {
     throw InvalidArgument("pose has " + std::to_string(pose.dof.size()) + " DoF, model '" + model.name +
                           "' has " + std::to_string(model.DofCount()));
@@ -25,6 +28,34 @@ KinematicState ComputeKinematics(const BodyModel& model, const Pose& pose) {
   for (std::size_t d = 0; d < pose.dof.size(); ++d) {
     if (!std::isfinite(pose.dof[d])) throw InvalidArgument("pose DoF " + std::to_string(d) + " is not finite");
   }
+}
+
+// world_from_parent_axes times the joint's three rotations in its sequence
+// order (angles pose.dof[first_dof + a], degrees); axes[a], when given, gets
+// each angle's world axis before its rotation is applied.
+glm::dmat3 JointRotation(const Joint& joint, const glm::dmat3& world_from_parent_axes, const Pose& pose,
+                         int first_dof, glm::dvec3* axes) {
+  glm::dmat3 r = world_from_parent_axes;
+  for (int k = 0; k < 3; ++k) {
+    const int a = joint.order[k];
+    const glm::dvec3 axis = joint.axis[a].Vector();
+    if (axes) axes[a] = r * axis;
+    r = r * AxisRotation(axis, Radians(pose.dof[first_dof + a]));
+  }
+  return r;
+}
+
+// Whether every parent has a smaller index than its child.
+bool ParentsFirst(const BodyModel& model) {
+  for (int s = 1; s < model.SegmentCount(); ++s)
+    if (model.segments[s].parent >= s) return false;
+  return true;
+}
+
+}  // namespace
+
+KinematicState ComputeKinematics(const BodyModel& model, const Pose& pose) {
+  CheckPose(model, pose);
   KinematicState st;
   st.world_from_segment.resize(model.segments.size());
   st.dof_axis.resize(pose.dof.size());
@@ -41,15 +72,8 @@ KinematicState ComputeKinematics(const BodyModel& model, const Pose& pose) {
   // recording each axis in the world before applying its rotation.
   auto apply_joint = [&](const Joint& joint, const glm::dmat3& world_from_parent_axes, int first_dof,
                          const glm::dvec3& centre) {
-    glm::dmat3 r = world_from_parent_axes;
-    for (int k = 0; k < 3; ++k) {
-      const int a = joint.order[k];
-      const glm::dvec3 axis = joint.axis[a].Vector();
-      st.dof_axis[first_dof + a] = r * axis;
-      st.dof_centre[first_dof + a] = centre;
-      r = r * AxisRotation(axis, Radians(pose.dof[first_dof + a]));
-    }
-    return r;
+    for (int a = 0; a < 3; ++a) st.dof_centre[first_dof + a] = centre;
+    return JointRotation(joint, world_from_parent_axes, pose, first_dof, &st.dof_axis[first_dof]);
   };
   st.world_from_segment[0] = Rigid3{apply_joint(RootRotationJoint(), glm::dmat3(1.0), 3, root_pos), root_pos};
 
@@ -61,9 +85,7 @@ KinematicState ComputeKinematics(const BodyModel& model, const Pose& pose) {
   };
   // Parents before children: index order when every parent has a smaller
   // index (the usual file order; no allocation), else the topological order.
-  bool index_order = true;
-  for (int s = 1; s < model.SegmentCount() && index_order; ++s) index_order = model.segments[s].parent < s;
-  if (index_order) {
+  if (ParentsFirst(model)) {
     for (int s = 1; s < model.SegmentCount(); ++s) place(s);
   } else {
     for (int s : TopologicalOrder(model))
@@ -91,6 +113,63 @@ std::vector<Ellipsoid> PoseEllipsoids(const BodyModel& model, const KinematicSta
 
 std::vector<Ellipsoid> PoseEllipsoids(const BodyModel& model, const Pose& pose) {
   return PoseEllipsoids(model, ComputeKinematics(model, pose));
+}
+
+std::vector<Ellipsoid> PoseEllipsoidsNear(const BodyModel& model, const Pose& pose, const Pose& reference,
+                                          const std::vector<Rigid3>& reference_transforms,
+                                          const std::vector<Ellipsoid>& reference_ellipsoids) {
+  CheckPose(model, pose);
+  const int n = model.SegmentCount();
+  if (reference.dof.size() != pose.dof.size() || static_cast<int>(reference_transforms.size()) != n ||
+      static_cast<int>(reference_ellipsoids.size()) != model.SolidCount())
+    throw InvalidArgument("PoseEllipsoidsNear: the reference does not match the model");
+  std::vector<Rigid3> world_from_segment(static_cast<std::size_t>(n));
+  std::vector<std::uint8_t> changed(static_cast<std::size_t>(n), 0);
+  auto differs = [&](int first, int count) {
+    for (int d = first; d < first + count; ++d)
+      if (pose.dof[static_cast<std::size_t>(d)] != reference.dof[static_cast<std::size_t>(d)]) return true;
+    return false;
+  };
+  // The same arithmetic as ComputeKinematics for the changed segments.
+  changed[0] = differs(0, kRootDofCount);
+  if (changed[0]) {
+    const glm::dvec3 root_pos(pose.dof[0], pose.dof[1], pose.dof[2]);
+    world_from_segment[0] = Rigid3{JointRotation(RootRotationJoint(), glm::dmat3(1.0), pose, 3, nullptr), root_pos};
+  } else {
+    world_from_segment[0] = reference_transforms[0];
+  }
+  auto place = [&](int s) {
+    const Segment& seg = model.segments[static_cast<std::size_t>(s)];
+    changed[static_cast<std::size_t>(s)] = changed[static_cast<std::size_t>(seg.parent)] || differs(JointDofIndex(s), kAnglesPerJoint);
+    if (!changed[static_cast<std::size_t>(s)]) {
+      world_from_segment[static_cast<std::size_t>(s)] = reference_transforms[static_cast<std::size_t>(s)];
+      return;
+    }
+    const Rigid3& parent = world_from_segment[static_cast<std::size_t>(seg.parent)];
+    const glm::dvec3 centre = parent * seg.joint.offset;
+    world_from_segment[static_cast<std::size_t>(s)] =
+        Rigid3{JointRotation(seg.joint, parent.rotation, pose, JointDofIndex(s), nullptr), centre};
+  };
+  if (ParentsFirst(model)) {
+    for (int s = 1; s < n; ++s) place(s);
+  } else {
+    for (int s : TopologicalOrder(model))
+      if (s != 0) place(s);
+  }
+  std::vector<Ellipsoid> out;
+  out.reserve(reference_ellipsoids.size());
+  for (int s = 0; s < n; ++s) {
+    const Rigid3& w = world_from_segment[static_cast<std::size_t>(s)];
+    for (const Solid& solid : model.segments[static_cast<std::size_t>(s)].solids) {
+      if (!changed[static_cast<std::size_t>(s)]) {
+        out.push_back(reference_ellipsoids[out.size()]);
+        continue;
+      }
+      out.push_back(MakeEllipsoid(w * solid.centre, w.rotation * solid.segment_from_solid, solid.semi_axes,
+                                  solid.colour, static_cast<std::uint32_t>(s)));
+    }
+  }
+  return out;
 }
 
 std::vector<glm::dvec3> JointCentres(const BodyModel& model, const KinematicState& state) {

@@ -38,6 +38,17 @@ KinematicState ComputeKinematics(const BodyModel& model, const Pose& pose);
 // world_from_segment for every segment.
 std::vector<Rigid3> SegmentTransforms(const BodyModel& model, const Pose& pose);
 
+// The ellipsoids of `pose` for a search that tries many poses close to a
+// reference: segments whose own and ancestors' DoF equal the reference's
+// take the reference's transform and ellipsoids (the same values the full
+// computation gives: the same arithmetic on the same inputs); the others
+// are computed. `reference_transforms` / `reference_ellipsoids` are
+// SegmentTransforms / PoseEllipsoids of `reference`. Throws like
+// ComputeKinematics.
+std::vector<Ellipsoid> PoseEllipsoidsNear(const BodyModel& model, const Pose& pose, const Pose& reference,
+                                          const std::vector<Rigid3>& reference_transforms,
+                                          const std::vector<Ellipsoid>& reference_ellipsoids);
+
 // The engine's ellipsoid list: one per solid, in SolidOffsets() order, with
 // Ellipsoid::segment = segment index.
 std::vector<Ellipsoid> PoseEllipsoids(const BodyModel& model, const Pose& pose);

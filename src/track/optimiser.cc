@@ -26,9 +26,20 @@ std::vector<double> EngineObjective::DoEvaluate(std::span<const body::Pose> pose
                                                 int level, const body::Pose* reference) {
   const bool incremental = options_.incremental && reference != nullptr;
   std::vector<Ellipsoid> ellipsoids;
-  if (incremental) ellipsoids = body::PoseEllipsoids(model(), *reference);
+  // Candidates near the reference take its unchanged segments' ellipsoids
+  // (the same values: body/kinematics.h PoseEllipsoidsNear).
+  std::vector<Rigid3> reference_transforms;
+  std::vector<Ellipsoid> reference_ellipsoids;
+  if (reference) {
+    const body::KinematicState state = body::ComputeKinematics(model(), *reference);
+    reference_ellipsoids = body::PoseEllipsoids(model(), state);
+    reference_transforms = state.world_from_segment;
+  }
+  if (incremental) ellipsoids = reference_ellipsoids;
   for (const body::Pose& p : poses) {
-    const std::vector<Ellipsoid> e = body::PoseEllipsoids(model(), p);
+    const std::vector<Ellipsoid> e =
+        reference ? body::PoseEllipsoidsNear(model(), p, *reference, reference_transforms, reference_ellipsoids)
+                  : body::PoseEllipsoids(model(), p);
     ellipsoids.insert(ellipsoids.end(), e.begin(), e.end());
   }
   engine::Batch batch;

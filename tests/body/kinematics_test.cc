@@ -161,3 +161,24 @@ TEST_CASE("Segment order in the file does not change the kinematics", "[body][ki
     CHECK(x.rotation == y.rotation);
   }
 }
+
+TEST_CASE("PoseEllipsoidsNear gives exactly PoseEllipsoids", "[body][kinematics]") {
+  const Fixture f;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> angle(-30.0, 30.0);
+  Pose reference = ZeroPose(f.model);
+  for (std::size_t d = 3; d < reference.dof.size(); ++d) reference.dof[d] = angle(rng);
+  const KinematicState state = ComputeKinematics(f.model, reference);
+  const std::vector<ellitrack::Ellipsoid> ref_ellipsoids = PoseEllipsoids(f.model, state);
+  std::uniform_int_distribution<std::size_t> pick(0, reference.dof.size() - 1);
+  for (int trial = 0; trial < 40; ++trial) {
+    Pose p = reference;
+    for (int k = 0; k < 1 + trial % 3; ++k) p.dof[pick(rng)] += angle(rng) / 10.0;  // a few DoF, the root's too
+    const std::vector<ellitrack::Ellipsoid> near = PoseEllipsoidsNear(f.model, p, reference, state.world_from_segment, ref_ellipsoids);
+    const std::vector<ellitrack::Ellipsoid> full = PoseEllipsoids(f.model, p);
+    REQUIRE(near.size() == full.size());
+    for (std::size_t i = 0; i < full.size(); ++i) REQUIRE(near[i] == full[i]);
+  }
+  CHECK(PoseEllipsoidsNear(f.model, reference, reference, state.world_from_segment, ref_ellipsoids) == ref_ellipsoids);
+  CHECK_THROWS_AS(PoseEllipsoidsNear(f.model, reference, reference, {}, ref_ellipsoids), ellitrack::InvalidArgument);
+}
