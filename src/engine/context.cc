@@ -180,7 +180,7 @@ void VulkanContext::CreateDevice() {
     }
   }
   if (!found) throw VulkanError(std::string("device '") + properties_.deviceName + "' has no compute queue");
-  // score_tiles.comp uses subgroup ballot, vote and arithmetic in compute shaders.
+  // score_tiles.comp uses subgroup ballot (broadcast) and arithmetic (add) in compute shaders.
   VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
   VkPhysicalDeviceProperties2 props2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
   props2.pNext = &subgroup;
