@@ -6,7 +6,8 @@
 #include <exception>
 #include <mutex>
 #include <thread>
-#include <vector>
+
+#include <opencv2/core/utility.hpp>
 
 namespace ellitrack {
 
@@ -18,36 +19,36 @@ unsigned WorkerThreads() {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
+// On OpenCV's persistent thread pool (cv::parallel_for_): no threads are
+// started per call, which matters for the engine's many small batches.
 void ParallelFor(std::size_t n, const std::function<void(std::size_t)>& fn) {
-  const std::size_t threads = std::min<std::size_t>(WorkerThreads(), n);
-  if (threads <= 1) {
+  const unsigned threads = WorkerThreads();
+  if (threads <= 1 || n <= 1) {
     for (std::size_t i = 0; i < n; ++i) fn(i);
     return;
   }
-  // Dynamic chunks so uneven work items balance.
-  const std::size_t chunk = std::max<std::size_t>(1, n / (threads * 8));
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
+  static std::once_flag configured;
+  std::call_once(configured, [threads] { cv::setNumThreads(static_cast<int>(threads)); });
+  std::exception_ptr error;  // the first exception; set once, under error_mutex
   std::mutex error_mutex;
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t begin = next.fetch_add(chunk);
-      if (begin >= n) return;
-      const std::size_t end = std::min(n, begin + chunk);
-      try {
-        for (std::size_t i = begin; i < end; ++i) fn(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next = n;
-        return;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  std::atomic<bool> failed{false};
+  // Stripes of a few items each, so uneven work balances.
+  const double stripes = static_cast<double>(std::min<std::size_t>(n, std::size_t{threads} * 8));
+  cv::parallel_for_(
+      cv::Range(0, static_cast<int>(n)),
+      [&](const cv::Range& r) {
+        for (int i = r.start; i < r.end && !failed.load(std::memory_order_relaxed); ++i) {
+          try {
+            fn(static_cast<std::size_t>(i));
+          } catch (...) {
+            std::lock_guard<std::mutex> lock(error_mutex);
+            if (!error) error = std::current_exception();
+            failed = true;
+            return;
+          }
+        }
+      },
+      stripes);
   if (error) std::rethrow_exception(error);
 }
 

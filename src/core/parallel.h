@@ -1,6 +1,8 @@
-// ParallelFor: runs fn(i) for i in [0, n) on all hardware threads, in
-// contiguous chunks. fn must be safe to call concurrently for different i.
-// Exceptions thrown by fn are rethrown (the first one) after all threads join.
+// ParallelFor: runs fn(i) for i in [0, n) on all hardware threads (OpenCV's
+// persistent pool: no thread is started per call), in contiguous stripes.
+// fn must be safe to call concurrently for different i. The first exception
+// thrown by fn is rethrown once every stripe has stopped (the remaining
+// items are skipped).
 #pragma once
 
 #include <cstddef>

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <string>
 
 #include <glm/gtc/matrix_access.hpp>
@@ -212,6 +213,42 @@ struct Box {
   std::uint32_t begin, end;
 };
 
+// The reference's ellipsoids per tile of one view (incremental batches):
+// tiles of the rectangle [x0, x0 + w) x [y0, y0 + h), ellipsoid indices
+// ascending, items[begin[t], begin[t + 1]) for local tile t.
+struct TileLists {
+  int x0 = 0, y0 = 0, w = 0, h = 0;
+  std::vector<std::uint32_t> begin, items;
+
+  std::span<const std::uint32_t> At(int tx, int ty) const {
+    if (tx < x0 || ty < y0 || tx >= x0 + w || ty >= y0 + h) return {};
+    const std::size_t t = static_cast<std::size_t>((ty - y0) * w + (tx - x0));
+    return std::span<const std::uint32_t>(items.data() + begin[t], begin[t + 1] - begin[t]);
+  }
+};
+
+TileLists MakeTileLists(const std::vector<Box>& boxes, const std::vector<std::uint32_t>& cells, int tiles_x) {
+  TileLists l;
+  if (boxes.empty()) return l;
+  int x1 = -1, y1 = -1;
+  l.x0 = boxes[0].tx0, l.y0 = boxes[0].ty0;
+  for (const Box& b : boxes)
+    l.x0 = std::min(l.x0, b.tx0), l.y0 = std::min(l.y0, b.ty0), x1 = std::max(x1, b.tx1), y1 = std::max(y1, b.ty1);
+  l.w = x1 - l.x0 + 1, l.h = y1 - l.y0 + 1;
+  auto local = [&](std::uint32_t cell) {
+    const int tx = static_cast<int>(cell) % tiles_x, ty = static_cast<int>(cell) / tiles_x;
+    return static_cast<std::size_t>((ty - l.y0) * l.w + (tx - l.x0));
+  };
+  l.begin.assign(static_cast<std::size_t>(l.w * l.h) + 1, 0);
+  for (std::uint32_t cell : cells) ++l.begin[local(cell) + 1];
+  for (std::size_t t = 1; t < l.begin.size(); ++t) l.begin[t] += l.begin[t - 1];
+  l.items.resize(cells.size());
+  std::vector<std::uint32_t> fill(l.begin.begin(), l.begin.end() - 1);
+  for (const Box& b : boxes)  // in ellipsoid order: each tile's items ascend
+    for (std::uint32_t i = b.begin; i < b.end; ++i) l.items[fill[local(cells[i])]++] = b.e;
+  return l;
+}
+
 }  // namespace
 
 PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool all_tiles, bool reference_cached,
@@ -256,6 +293,54 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
   // there (the same computation, done once).
   std::vector<std::vector<std::uint8_t>> ref_projected(out.incremental ? V : 0, std::vector<std::uint8_t>(E, 0));
   std::vector<std::vector<int>> ref_box(out.incremental ? V : 0, std::vector<int>(E, -1));
+  std::vector<TileLists> ref_lists(out.incremental ? V : 0);
+
+  // An incremental candidate's tiles: those an ellipsoid that differs from
+  // the reference's may touch, in either pose (row-major), each listing the
+  // reference's unchanged ellipsoids there and the changed ones in this
+  // pose, ascending. Work in proportion to the change, not to the body.
+  auto EmitChangedTiles = [&](std::size_t cv, std::size_t vi) {
+    const std::size_t cand = cv / V;
+    const View& view = views[vi];
+    const int tiles_x = out.tiles_x[vi];
+    std::vector<std::uint8_t> changed(E, 0);
+    for (std::size_t e = 0; e < E; ++e) changed[e] = !(batch.ellipsoids[cand * E + e] == batch.ellipsoids[e]);
+    std::vector<std::uint32_t> touched;                       // global tile indices
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> now;  // (tile, e) of the changed ellipsoids here
+    for (const Box& b : boxes_of[cv])  // only changed ellipsoids have boxes of their own
+      for (std::uint32_t i = b.begin; i < b.end; ++i) {
+        touched.push_back(cells_of[cv][i]);
+        now.emplace_back(cells_of[cv][i], b.e);
+      }
+    for (const Box& b : boxes_of[vi])
+      if (changed[b.e]) touched.insert(touched.end(), cells_of[vi].begin() + b.begin, cells_of[vi].begin() + b.end);
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    std::sort(now.begin(), now.end());
+    std::size_t k = 0;  // into `now`
+    for (std::uint32_t cell : touched) {
+      const int tx = static_cast<int>(cell) % tiles_x, ty = static_cast<int>(cell) / tiles_x;
+      TileRecord tr{static_cast<std::uint32_t>(cv),
+                    static_cast<std::uint32_t>(tx * tile_size) | (static_cast<std::uint32_t>(ty * tile_size) << 16),
+                    static_cast<std::uint32_t>(lists[cv].size()), 0};
+      // Merge the reference's unchanged ellipsoids with this pose's changed ones.
+      const std::span<const std::uint32_t> ref = ref_lists[vi].At(tx, ty);
+      std::size_t r = 0;
+      while (k < now.size() && now[k].first < cell) ++k;
+      for (;;) {
+        while (r < ref.size() && changed[ref[r]]) ++r;
+        const bool have_ref = r < ref.size(), have_now = k < now.size() && now[k].first == cell;
+        if (!have_ref && !have_now) break;
+        const std::uint32_t e = have_ref && (!have_now || ref[r] < now[k].second) ? ref[r++] : now[k++].second;
+        lists[cv].push_back(static_cast<std::uint32_t>(cv * E + e));
+        ++tr.list_count;
+      }
+      const std::uint32_t w = static_cast<std::uint32_t>(std::min(tile_size, view.width - tx * tile_size));
+      const std::uint32_t h = static_cast<std::uint32_t>(std::min(tile_size, view.height - ty * tile_size));
+      performed[cv] += static_cast<std::uint64_t>(w) * h * tr.list_count;
+      tiles[cv].push_back(tr);
+    }
+  };
 
   auto process = [&](std::size_t cv) {
     const std::size_t cand = cv / V, vi = cv % V;
@@ -269,17 +354,9 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
       const Ellipsoid& ell = batch.ellipsoids[cand * E + e];
       ProjectedRecord& rec = out.projected[cv * E + e];
       if (out.incremental && cand > 0 && ell == batch.ellipsoids[e]) {  // unchanged: the reference's
-        rec = out.projected[vi * E + e];
+        rec = out.projected[vi * E + e];  // (its tiles: ref_lists)
         if (ref_projected[vi][e])
           brute[cv] += static_cast<std::uint64_t>(view.width) * static_cast<std::uint64_t>(view.height);
-        if (const int k = ref_box[vi][e]; k >= 0) {
-          Box b = boxes_of[vi][static_cast<std::size_t>(k)];
-          const std::vector<std::uint32_t>& ref_cells = cells_of[vi];
-          const auto begin = static_cast<std::uint32_t>(cells.size());
-          cells.insert(cells.end(), ref_cells.begin() + b.begin, ref_cells.begin() + b.end);
-          b.begin = begin, b.end = static_cast<std::uint32_t>(cells.size());
-          boxes.push_back(b);
-        }
         continue;
       }
       rec = ProjectedRecord{};
@@ -310,12 +387,15 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
       if (is_reference) ref_box[vi][e] = static_cast<int>(boxes.size());
       boxes.push_back(b);
     }
+    if (is_reference) ref_lists[vi] = MakeTileLists(boxes, cells, tiles_x);
     if (out.reference_cached && cand == 0) return;  // its sums are known: no tiles
+    if (out.incremental && cand > 0) {
+      EmitChangedTiles(cv, vi);
+      return;
+    }
     // The tile rectangle worth visiting: every tile (all_tiles), else the
-    // boxes' union (with the reference's, whose tiles an incremental
-    // candidate may change): per-tile work stays proportional to the body,
-    // not to the image.
-    const bool compare_reference = out.incremental && cand > 0;
+    // boxes' union: per-tile work stays proportional to the body, not to
+    // the image.
     int rx0 = tiles_x, ry0 = tiles_y, rx1 = -1, ry1 = -1;
     if (all_tiles) {
       rx0 = 0, ry0 = 0, rx1 = tiles_x - 1, ry1 = tiles_y - 1;
@@ -325,7 +405,6 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
           rx0 = std::min(rx0, b.tx0), ry0 = std::min(ry0, b.ty0), rx1 = std::max(rx1, b.tx1), ry1 = std::max(ry1, b.ty1);
       };
       extend(boxes);
-      if (compare_reference) extend(boxes_of[vi]);
     }
     if (rx1 < rx0) return;  // nothing drawn
     const int rw = rx1 - rx0 + 1, rh = ry1 - ry0 + 1;
@@ -334,21 +413,6 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
       const int ty = static_cast<int>(cell / static_cast<std::uint32_t>(tiles_x));
       return static_cast<std::size_t>((ty - ry0) * rw + (tx - rx0));
     };
-    // Incremental candidates: mark the tiles an ellipsoid that differs from
-    // the reference's touches, in this pose or in the reference's.
-    std::vector<std::uint8_t> changed_tile;
-    if (compare_reference) {
-      changed_tile.assign(static_cast<std::size_t>(rw * rh), 0);
-      std::vector<std::uint8_t> changed(E, 0);
-      for (std::size_t e = 0; e < E; ++e) changed[e] = !(batch.ellipsoids[cand * E + e] == batch.ellipsoids[e]);
-      auto mark = [&](const std::vector<Box>& bs, const std::vector<std::uint32_t>& cs) {
-        for (const Box& b : bs)
-          if (changed[b.e])
-            for (std::uint32_t i = b.begin; i < b.end; ++i) changed_tile[local(cs[i])] = 1;
-      };
-      mark(boxes, cells);
-      mark(boxes_of[vi], cells_of[vi]);  // the reference in this view
-    }
     // Count per tile, then emit tiles in row-major order with ascending lists.
     std::vector<std::uint32_t> count(static_cast<std::size_t>(rw * rh), 0);
     for (std::uint32_t cell : cells) ++count[local(cell)];
@@ -357,7 +421,7 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
     for (int ty = ry0; ty <= ry1; ++ty)
       for (int tx = rx0; tx <= rx1; ++tx) {
         const std::size_t t = static_cast<std::size_t>((ty - ry0) * rw + (tx - rx0));
-        if (!changed_tile.empty() ? !changed_tile[t] : (count[t] == 0 && !all_tiles)) continue;
+        if (count[t] == 0 && !all_tiles) continue;
         tile_of[t] = static_cast<std::int64_t>(tiles[cv].size());
         const std::uint32_t w = static_cast<std::uint32_t>(std::min(tile_size, view.width - tx * tile_size));
         const std::uint32_t h = static_cast<std::uint32_t>(std::min(tile_size, view.height - ty * tile_size));
@@ -371,9 +435,7 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
     lists[cv].resize(offset);
     for (const Box& b : boxes)  // in ellipsoid order: lists ascend
       for (std::uint32_t i = b.begin; i < b.end; ++i) {
-        const std::int64_t k = tile_of[local(cells[i])];
-        if (k < 0) continue;  // unchanged tile
-        TileRecord& tr = tiles[cv][static_cast<std::size_t>(k)];
+        TileRecord& tr = tiles[cv][static_cast<std::size_t>(tile_of[local(cells[i])])];  // counted, so emitted
         lists[cv][tr.list_offset + tr.list_count++] = static_cast<std::uint32_t>(cv * E + b.e);
       }
   };
