@@ -45,11 +45,19 @@ glm::dmat3 JointRotation(const Joint& joint, const glm::dmat3& world_from_parent
   return r;
 }
 
-// Whether every parent has a smaller index than its child.
-bool ParentsFirst(const BodyModel& model) {
-  for (int s = 1; s < model.SegmentCount(); ++s)
-    if (model.segments[s].parent >= s) return false;
-  return true;
+// Calls place(s) for every segment but the root, parents before children:
+// in index order when every parent has a smaller index (the usual file
+// order; no allocation), else in the topological order.
+template <typename Place>
+void PlaceSegments(const BodyModel& model, Place&& place) {
+  bool index_order = true;
+  for (int s = 1; s < model.SegmentCount() && index_order; ++s) index_order = model.segments[s].parent < s;
+  if (index_order) {
+    for (int s = 1; s < model.SegmentCount(); ++s) place(s);
+  } else {
+    for (int s : TopologicalOrder(model))
+      if (s != 0) place(s);
+  }
 }
 
 }  // namespace
@@ -83,14 +91,7 @@ KinematicState ComputeKinematics(const BodyModel& model, const Pose& pose) {
     const glm::dvec3 centre = parent * seg.joint.offset;
     st.world_from_segment[s] = Rigid3{apply_joint(seg.joint, parent.rotation, JointDofIndex(s), centre), centre};
   };
-  // Parents before children: index order when every parent has a smaller
-  // index (the usual file order; no allocation), else the topological order.
-  if (ParentsFirst(model)) {
-    for (int s = 1; s < model.SegmentCount(); ++s) place(s);
-  } else {
-    for (int s : TopologicalOrder(model))
-      if (s != 0) place(s);
-  }
+  PlaceSegments(model, place);
   return st;
 }
 
@@ -150,12 +151,7 @@ std::vector<Ellipsoid> PoseEllipsoidsNear(const BodyModel& model, const Pose& po
     world_from_segment[static_cast<std::size_t>(s)] =
         Rigid3{JointRotation(seg.joint, parent.rotation, pose, JointDofIndex(s), nullptr), centre};
   };
-  if (ParentsFirst(model)) {
-    for (int s = 1; s < n; ++s) place(s);
-  } else {
-    for (int s : TopologicalOrder(model))
-      if (s != 0) place(s);
-  }
+  PlaceSegments(model, place);
   std::vector<Ellipsoid> out;
   out.reserve(reference_ellipsoids.size());
   for (int s = 0; s < n; ++s) {

@@ -288,11 +288,10 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
   std::vector<std::vector<Box>> boxes_of(N * V);
   std::vector<std::vector<std::uint32_t>> cells_of(N * V);
   // Incremental batches, per view of the reference: whether each ellipsoid
-  // was projected, and its box in boxes_of (-1: none). A candidate's
-  // ellipsoid equal to the reference's takes its record, box and tiles from
-  // there (the same computation, done once).
+  // was projected, and its ellipsoids per tile. A candidate's ellipsoid
+  // equal to the reference's takes its record and tiles from there (the
+  // same computation, done once).
   std::vector<std::vector<std::uint8_t>> ref_projected(out.incremental ? V : 0, std::vector<std::uint8_t>(E, 0));
-  std::vector<std::vector<int>> ref_box(out.incremental ? V : 0, std::vector<int>(E, -1));
   std::vector<TileLists> ref_lists(out.incremental ? V : 0);
 
   // An incremental candidate's tiles: those an ellipsoid that differs from
@@ -384,7 +383,6 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
         }
       b.end = static_cast<std::uint32_t>(cells.size());
       if (b.end == b.begin) continue;  // the box's corners only
-      if (is_reference) ref_box[vi][e] = static_cast<int>(boxes.size());
       boxes.push_back(b);
     }
     if (is_reference) ref_lists[vi] = MakeTileLists(boxes, cells, tiles_x);
