@@ -4,6 +4,7 @@
 add_library(ellitrack_track STATIC
   schedule.cc
   optimiser.cc
+  sensitivity.cc
   prediction.cc
   moves.cc
   frame_tracker.cc

@@ -159,6 +159,18 @@ FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, con
     else result.pose = round_start;
   }
   result.score = best_score;
+  if (options.sensitivity) {
+    const auto ts = std::chrono::steady_clock::now();
+    const long evaluations = objective.evaluations(), calls = objective.calls();
+    std::vector<int> free_dofs;
+    for (int d = 0; d < model.DofCount(); ++d)
+      if (static_cast<std::size_t>(d) >= schedule.free.size() || schedule.free[static_cast<std::size_t>(d)]) free_dofs.push_back(d);
+    result.sensitivity =
+        DofSensitivity(objective, result.pose, best_score, all_segments, 0, free_dofs, *options.sensitivity);
+    result.stages.push_back(StageTiming{"sensitivity", static_cast<int>(schedule.rounds.size()), 0,
+                                        objective.evaluations() - evaluations, objective.calls() - calls, best_score,
+                                        Seconds(ts)});
+  }
   result.evaluations = objective.evaluations();
   result.score_calls = objective.calls();
   result.wall_s = Seconds(t0);

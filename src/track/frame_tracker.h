@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "track/optimiser.h"
 #include "track/prediction.h"
 #include "track/schedule.h"
+#include "track/sensitivity.h"
 
 namespace ellitrack::track {
 
@@ -35,7 +37,10 @@ struct FrameResult {
   double score = 0.0;       // final pose at level 0, every scheduled segment rendered
   long evaluations = 0;     // poses scored in this frame (the final score included)
   long score_calls = 0;     // Engine::Score calls in this frame
-  std::vector<StageTiming> stages;  // in execution order (round-major)
+  std::vector<StageTiming> stages;  // in execution order (round-major; "sensitivity" last when asked)
+  // Per model DoF, with TrackOptions::sensitivity: DofSensitivity at the
+  // final pose (level 0, every scheduled segment; NaN for held DoF). Empty otherwise.
+  std::vector<double> sensitivity;
   double wall_s = 0.0;      // whole frame
 };
 
@@ -49,6 +54,9 @@ struct TrackOptions {
   // when it beats the best single change. A fast limb that stops (the
   // extrapolation overshoots by tens of degrees) is then found again.
   std::vector<body::Pose> alternatives;
+  // After the search, the score's sensitivity to each free DoF at the final
+  // pose (sensitivity.h); it does not change the pose or the score.
+  std::optional<SensitivityOptions> sensitivity;
 };
 
 // Tracks one frame from `start`. The engine must have its scene and this

@@ -182,6 +182,13 @@ nlohmann::json FrameExtra(const FrameResult& r) {
           {"level_evaluations", level_evaluations}};
 }
 
+// Columns of sensitivity.csv: the DoF names (score units per ±1 cm / ±1°, 2 decimals).
+std::vector<io::CsvColumn> SensitivityColumns(const body::BodyModel& model) {
+  std::vector<io::CsvColumn> columns;
+  for (const std::string& name : body::DofNames(model)) columns.push_back({name, 2});
+  return columns;
+}
+
 // Where a resumed run starts: the last complete frame of pose.csv and
 // joints.csv (trimmed to agree) and the last two poses as written.
 struct ResumeState {
@@ -304,6 +311,13 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
   const auto mode = options.resume ? io::FrameCsvWriter::Mode::kAppend : io::FrameCsvWriter::Mode::kCreate;
   io::PoseCsvWriter pose_csv(pose_path, body::DofNames(s.model), mode);
   io::JointsCsvWriter joints_csv(joints_path, body::PointNames(s.model), mode);
+  std::optional<io::FrameCsvWriter> sensitivity_csv;
+  if (s.output.sensitivity) {
+    const std::string path = (fs::path(out) / "sensitivity.csv").string();
+    const std::vector<io::CsvColumn> columns = SensitivityColumns(s.model);
+    if (options.resume && fs::exists(path)) io::PrepareFrameCsvResume(path, columns, resume.last_frame.value_or(-1));
+    sensitivity_csv.emplace(path, columns, mode);
+  }
   io::SummaryJson json = options.resume && fs::exists(summary_path)
                              ? io::SummaryJson::Load(summary_path, resume.last_frame.value_or(-1))
                              : io::SummaryJson(summary_path);
@@ -319,6 +333,7 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
   seq.num_frames = 1;
   seq.history = resume.history;
   seq.track.score = s.score;
+  if (s.output.sensitivity) seq.track.sensitivity = SensitivityOptions{};
   seq.prediction = s.prediction;
   std::shared_ptr<const engine::FrameImages> current;
   FramePrefetcher prefetch(in, range.end);
@@ -342,6 +357,7 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
           const double time = frame / in.rate();
           pose_csv.Write(frame, time, r.pose.dof, r.score);
           joints_csv.Write(frame, time, body::JointCentres(s.model, r.pose));
+          if (sensitivity_csv) sensitivity_csv->Write(frame, time, r.sensitivity);
           nlohmann::json extra = FrameExtra(r);
           extra["read_s"] = read_s;
           extra["write_s"] = Seconds(t0);

@@ -73,12 +73,13 @@ void ParsePrediction(const Fields& f, Session& s) {
 }
 
 void ParseOutput(const Fields& f, Session& s) {
-  f.CheckKeys({"folder", "images", "montage", "montage_scale"});
+  f.CheckKeys({"folder", "images", "montage", "montage_scale", "sensitivity"});
   s.output.folder = Resolve(s.dir, f.String("folder").value_or("ellitrack_out"));
   s.output.images = f.String("images").value_or("");
   s.output.montage = f.Bool("montage").value_or(true);
   s.output.montage_scale = f.Positive("montage_scale", s.output.montage_scale);
   if (s.output.montage_scale > 1) f.Fail("montage_scale", "must be in (0, 1]");
+  s.output.sensitivity = f.Bool("sensitivity").value_or(s.output.sensitivity);
 }
 
 // Model: the `model` key relative to the session, else assets/models/adult.toml

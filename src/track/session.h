@@ -80,6 +80,7 @@ struct OutputSpec {
   std::string images;          // frame range text ("" = none)
   bool montage = true;
   double montage_scale = 0.5;
+  bool sensitivity = true;     // sensitivity.csv (track/sensitivity.h; ±1 cm, ±1°)
 };
 
 struct Session {

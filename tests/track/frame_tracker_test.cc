@@ -267,15 +267,26 @@ TEST_CASE("benchmark: 768x576, 3 views, all DoF free", "[.bench]") {
 namespace ellitrack::track {
 namespace {
 
+// One frame of MakeSequence(1, 96, 72) on the CPU twin, images set, and the
+// default schedule cut to one round at full resolution (judged at the level
+// it searches: a round that worsens level 0 is undone).
+struct TinyFrame {
+  testing::SyntheticSequence seq = MakeSequence(1, 96, 72);
+  engine::CpuEngine cpu;
+  Schedule schedule = DefaultSchedule(AdultModel());
+  TinyFrame() {
+    cpu.SetScene(seq.views, seq.lighting);
+    cpu.SetImages(seq.Images(0));
+    schedule.rounds.resize(1);
+    schedule.rounds[0].level = 0;
+  }
+};
+
 TEST_CASE("DoF the schedule holds fixed stay at the start pose") {
   const body::BodyModel& model = AdultModel();
-  const testing::SyntheticSequence seq = MakeSequence(1, 96, 72);
-  engine::CpuEngine cpu;
-  cpu.SetScene(seq.views, seq.lighting);
-  cpu.SetImages(seq.Images(0));
-  Schedule schedule = DefaultSchedule(model);
-  schedule.rounds.resize(1);
-  schedule.rounds[0].level = 0;  // judged at the level it searches (a round that worsens level 0 is undone)
+  TinyFrame t;
+  engine::CpuEngine& cpu = t.cpu;
+  Schedule& schedule = t.schedule;
   const int twist = body::FindDof(model, "root_twist"), knee = body::FindDof(model, "l_knee_flexion");
   schedule.free[static_cast<std::size_t>(twist)] = false;
   schedule.free[static_cast<std::size_t>(knee)] = false;
@@ -350,6 +361,35 @@ TEST_CASE("the first round's joint scan finds an arm the start put 70 degrees of
   // case the scan is for.
   CHECK(std::abs(without) > 20.0);
   std::printf("arm 70 deg off: error with the scan %.2f deg, without %.2f deg\n", with_scan, without);
+}
+
+TEST_CASE("the sensitivity after the search changes neither the pose nor the score") {
+  const body::BodyModel& model = AdultModel();
+  TinyFrame t;
+  engine::CpuEngine& cpu = t.cpu;
+  Schedule& schedule = t.schedule;
+  const int knee = body::FindDof(model, "l_knee_flexion");
+  schedule.free[static_cast<std::size_t>(knee)] = false;
+  const body::Pose start = testing::PerturbedStart(model);
+  const FrameResult plain = TrackFrame(cpu, model, schedule, start, {});
+  TrackOptions options;
+  options.sensitivity = SensitivityOptions{};
+  const FrameResult r = TrackFrame(cpu, model, schedule, start, options);
+  CHECK(plain.sensitivity.empty());
+  CHECK(r.pose.dof == plain.pose.dof);
+  CHECK(r.score == plain.score);
+  REQUIRE(r.sensitivity.size() == static_cast<std::size_t>(model.DofCount()));
+  CHECK(std::isnan(r.sensitivity[static_cast<std::size_t>(knee)]));  // held: not probed
+  // A whole-body move of 1 cm costs more than turning the head about its own axis.
+  const double root_x = r.sensitivity[0], neck = r.sensitivity[static_cast<std::size_t>(body::FindDof(model, "neck_rotation"))];
+  CHECK(root_x > 0);
+  CHECK(root_x > neck);
+  REQUIRE(!r.stages.empty());
+  CHECK(r.stages.back().stage == "sensitivity");
+  CHECK(r.stages.back().round == static_cast<int>(schedule.rounds.size()));
+  CHECK(r.evaluations == plain.evaluations + r.stages.back().evaluations);
+  CHECK(r.stages.back().evaluations > model.DofCount());  // both sides of most DoF, in one call
+  CHECK(r.stages.back().score_calls == 1);
 }
 
 }  // namespace

@@ -70,8 +70,9 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
   {  // every stage run, in order; their evaluations add up to the stage totals
     const nlohmann::json& f0 = summary["frames"][0];
     REQUIRE(!f0["stages"].empty());  // stages without free DoF do not run
-    CHECK(f0["stages"].size() <= s.schedule.rounds.size() * s.schedule.stages.size());
-    CHECK(f0["stages"].back()["round"].get<std::size_t>() == s.schedule.rounds.size() - 1);
+    CHECK(f0["stages"].size() <= s.schedule.rounds.size() * s.schedule.stages.size() + 1);
+    CHECK(f0["stages"].back()["stage"].get<std::string>() == "sensitivity");  // after the last round
+    CHECK(f0["stages"][f0["stages"].size() - 2]["round"].get<std::size_t>() == s.schedule.rounds.size() - 1);
     CHECK(f0["stages"][0]["stage"].get<std::string>() == s.schedule.stages[0].name);
     CHECK(f0["stages"][0]["level"].get<int>() == s.schedule.rounds[0].level);
     long root = 0;
@@ -79,6 +80,16 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
       if (run["stage"].get<std::string>() == "root") root += run["evaluations"].get<long>();
     CHECK(root == f0["stage_evaluations"]["root"].get<long>());
     CHECK(root > 0);
+  }
+  {  // sensitivity.csv: a row per frame, the free DoF probed, the held ones empty
+    const io::FrameTable sens = io::ReadFrameCsv(full + "/sensitivity.csv");
+    CHECK(sens.names == body::DofNames(model));
+    REQUIRE(sens.rows.size() == 2);
+    CHECK(sens.rows[1].frame == 1);
+    for (std::size_t d = 0; d < sens.names.size(); ++d) {
+      INFO(sens.names[d]);
+      CHECK(std::isnan(sens.rows[0].values[d]) == !s.schedule.free[d]);
+    }
   }
   CHECK(summary["settings"]["schedule"].get<std::string>() == s.schedule_text);
   CHECK(summary["device"].get<std::string>() == r.device);
@@ -98,10 +109,20 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
     CHECK(resumed.frames == 1);
     CHECK(ReadAll(part + "/pose.csv") == ReadAll(full + "/pose.csv"));
     CHECK(ReadAll(part + "/joints.csv") == ReadAll(full + "/joints.csv"));
+    CHECK(ReadAll(part + "/sensitivity.csv") == ReadAll(full + "/sensitivity.csv"));
     CHECK(nlohmann::json::parse(ReadAll(part + "/summary.json"))["frames"].size() == 2);
     CHECK(fs::exists(part + "/montage_front_from1.avi"));
     // Nothing left to do.
     CHECK(Run(s, part, "0:2", true).frames == 0);
+  }
+  SECTION("output.sensitivity = false: no sensitivity.csv, the same track") {
+    Session plain = s;
+    plain.output.sensitivity = false;
+    plain.output.montage = false;
+    const std::string out = dir.File("nosens_out");
+    CHECK(Run(plain, out, "0:1").frames == 1);
+    CHECK_FALSE(fs::exists(out + "/sensitivity.csv"));
+    CHECK(io::ReadPoseCsv(out + "/pose.csv").rows[0].dof == poses.rows[0].dof);
   }
   SECTION("a stop request ends the run cleanly after the current frame") {
     std::atomic<bool> stop{false};
@@ -172,6 +193,10 @@ TEST_CASE("benchmark: 3 views at 768x576, default schedule", "[.bench]") {
                 f["wall_s"].get<double>(), f["evaluations"].get<long>(), f["read_s"].get<double>(),
                 f["write_s"].get<double>());
     for (const auto& [stage, s] : f["stage_s"].items()) std::printf(" %s %.3f", stage.c_str(), s.get<double>());
+    std::printf("\n  by round and stage (s / evaluations):");
+    for (const auto& st : f["stages"])
+      std::printf(" %d.%s %.3f/%ld", st["round"].get<int>(), st["stage"].get<std::string>().c_str(),
+                  st["wall_s"].get<double>(), st["evaluations"].get<long>());
     std::printf("\n");
   }
   CHECK(r.frames == 3);

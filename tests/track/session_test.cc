@@ -61,6 +61,7 @@ TEST_CASE("a minimal session gets every default, paths relative to the session f
   CHECK(s.output.images.empty());
   CHECK(s.output.montage);
   CHECK(s.output.montage_scale == 0.5);
+  CHECK(s.output.sensitivity);
   CHECK(s.schedule_text == FormatSchedule(DefaultSchedule(s.model), s.model));
 }
 
@@ -75,7 +76,7 @@ TEST_CASE("every section of a full session is read") {
       "[score]\nrgb = 2\nnorm = 0.5\nuncovered_cost = 0.1\n"
       "[prediction]\nmax_change_m = 0.05\nmax_change_deg = 8\n"
       "[track]\nmax_evaluations = 99\n"
-      "[output]\nfolder = \"/tmp/o\"\nimages = \"0:3\"\nmontage = false\nmontage_scale = 0.25\n");
+      "[output]\nfolder = \"/tmp/o\"\nimages = \"0:3\"\nmontage = false\nmontage_scale = 0.25\nsensitivity = false\n");
   CHECK(s.calibration_format == camera::CalibFormat::kQualisys);
   CHECK(s.frames == "2:10");
   CHECK(s.fps == 30.0);
@@ -101,6 +102,7 @@ TEST_CASE("every section of a full session is read") {
   CHECK(s.output.images == "0:3");
   CHECK_FALSE(s.output.montage);
   CHECK(s.output.montage_scale == 0.25);
+  CHECK_FALSE(s.output.sensitivity);
 }
 
 TEST_CASE("session errors are one line naming the file and the key") {
@@ -110,6 +112,7 @@ TEST_CASE("session errors are one line naming the file and the key") {
   CHECK_THAT(ParseError(std::string("calibraton = 1\n") + kMinimal), Contains("session.toml: calibraton: unknown key"));
   CHECK_THAT(ParseError(kMinimal + "[score]\nrbg = 1\n"), Contains("session.toml: score.rbg: unknown key"));
   CHECK_THAT(ParseError(kMinimal + "[output]\nfolder = 3\n"), Contains("output.folder: expected a string"));
+  CHECK_THAT(ParseError(kMinimal + "[output]\nsensitivity = 1\n"), Contains("output.sensitivity"));
   CHECK_THAT(ParseError(std::string("fps = \"fast\"\n") + kMinimal), Contains("session.toml: fps: expected a number"));
   CHECK_THAT(ParseError(std::string("fps = -1\n") + kMinimal), Contains("fps: must be > 0"));
   CHECK_THAT(ParseError(std::string("fields = \"left\"\n") + kMinimal), Contains("fields: must be \"top\" or \"bottom\""));
