@@ -28,6 +28,7 @@
 #include "body/model_io.h"
 #include "core/error.h"
 #include "eval/compare.h"
+#include "eval/sensitivity_summary.h"
 #include "io/result_csv.h"
 #include "synth/synth.h"
 #include "track/run.h"
@@ -127,6 +128,15 @@ void Run(const DemoArgs& a) {
   std::printf("time: %.2f s per frame (%d frames, %s)\n", s_per_frame, run.frames, run.device.c_str());
   std::printf("goals (RMS <= %g mm / %g deg, max <= %g mm / %g deg on every moved variable): %s\n", kGoalRmsMm,
               kGoalRmsDeg, kGoalMaxMm, kGoalMaxDeg, met ? "met" : "not met");
+  const std::string sensitivity = ro.out_dir + "/sensitivity.csv";
+  if (fs::exists(sensitivity)) {
+    const std::vector<eval::DofMedian> least = eval::MedianSensitivity(io::ReadFrameCsv(sensitivity));
+    std::printf("least determined by the images (median score rise for +-1 deg or +-1 cm, %s):", sensitivity.c_str());
+    for (std::size_t i = 0; i < least.size() && i < 8; ++i)
+      std::printf("%s %s %.1f", i ? "," : "", least[i].name.c_str(), least[i].median);
+    if (!least.empty()) std::printf("; most: %s %.0f", least.back().name.c_str(), least.back().median);
+    std::printf("\n");
+  }
   std::printf("montage videos (video | model | target through the mask): %s/montage_<camera>.avi\n",
               ro.out_dir.c_str());
   std::printf("figures as JSON: %s\n", json_file.c_str());

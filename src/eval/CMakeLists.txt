@@ -3,6 +3,7 @@
 # per-joint 3-D distances, as text tables and JSON.
 add_library(ellitrack_eval STATIC
   compare.cc
+  sensitivity_summary.cc
 )
 target_include_directories(ellitrack_eval PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(ellitrack_eval
