@@ -35,7 +35,7 @@ struct StageTiming {
 struct FrameResult {
   body::Pose pose;          // final estimate, within limits
   double score = 0.0;       // final pose at level 0, every scheduled segment rendered
-  long evaluations = 0;     // poses scored in this frame (the final score included)
+  long evaluations = 0;     // poses scored in this frame (the final score and any sensitivity probes included)
   long score_calls = 0;     // Engine::Score calls in this frame
   std::vector<StageTiming> stages;  // in execution order (round-major; "sensitivity" last when asked)
   // Per model DoF, with TrackOptions::sensitivity: DofSensitivity at the
