@@ -12,6 +12,7 @@ add_library(ellitrack_track STATIC
   session.cc
   session_inputs.cc
   run.cc
+  run_support.cc
 )
 target_include_directories(ellitrack_track PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(ellitrack_track

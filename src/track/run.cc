@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <future>
 #include <map>
 #include <memory>
 #include <optional>
@@ -14,40 +13,24 @@
 #include "body/kinematics.h"
 #include "core/error.h"
 #include "engine/context.h"
-#include "engine/cpu_engine.h"
-#include "engine/gpu_engine.h"
 #include "io/image_file.h"
 #include "io/montage.h"
 #include "io/result_csv.h"
 #include "io/summary_json.h"
 #include "track/frame_tracker.h"
+#include "track/run_support.h"
 #include "track/session_inputs.h"
 
 namespace ellitrack::track {
 
 namespace {
 
+using namespace run_support;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
-// The engine and the Vulkan context it borrows (none for the CPU twin).
-struct EngineHolder {
-  std::unique_ptr<engine::VulkanContext> context;
-  std::unique_ptr<engine::Engine> engine;
-};
-
-EngineHolder MakeEngine(const std::string& device) {
-  EngineHolder h;
-  if (device == "cpu") {
-    h.engine = std::make_unique<engine::CpuEngine>();
-  } else {
-    h.context = std::make_unique<engine::VulkanContext>(engine::ContextOptions{device});
-    h.engine = std::make_unique<engine::GpuEngine>(*h.context);
-  }
-  return h;
-}
 
 cv::Mat RgbMat(const std::vector<std::uint8_t>& rgb, int width, int height) {
   return cv::Mat(height, width, CV_8UC3, const_cast<std::uint8_t*>(rgb.data())).clone();
@@ -113,47 +96,6 @@ nlohmann::json Settings(const Session& s, const SessionInputs& in, const io::Fra
           {"schedule", s.schedule_text}};
 }
 
-// Reads frames one ahead on a background thread: while frame f is tracked,
-// frame f + 1 is read, undistorted and packed into its pyramid. The inputs
-// are used only by that thread while a read is pending (Get waits for it
-// first), so their readers need no locking. A read's error (missing or
-// unreadable frame) is thrown by the Get that asks for that frame, at the
-// same point of the run as without reading ahead.
-class FramePrefetcher {
- public:
-  FramePrefetcher(SessionInputs& inputs, int end_frame) : inputs_(inputs), end_(end_frame) {}  // borrows inputs
-  ~FramePrefetcher() {
-    if (next_.valid()) next_.wait();
-  }
-  FramePrefetcher(const FramePrefetcher&) = delete;
-  FramePrefetcher& operator=(const FramePrefetcher&) = delete;
-
-  std::shared_ptr<const engine::FrameImages> Get(int frame) {
-    std::shared_ptr<const engine::FrameImages> images;
-    if (next_.valid() && next_frame_ == frame) {
-      images = next_.get();
-    } else {
-      if (next_.valid()) next_.wait();  // a read ahead of another frame: let it finish, unused
-      next_ = {};
-      images = Load(frame);
-    }
-    if (frame + 1 < end_) {
-      next_frame_ = frame + 1;
-      next_ = std::async(std::launch::async, [this, f = frame + 1] { return Load(f); });
-    }
-    return images;
-  }
-
- private:
-  std::shared_ptr<const engine::FrameImages> Load(int frame) {
-    return std::make_shared<const engine::FrameImages>(inputs_.views(), inputs_.ReadFrame(frame), inputs_.backgrounds());
-  }
-
-  SessionInputs& inputs_;
-  int end_;
-  int next_frame_ = -1;
-  std::future<std::shared_ptr<const engine::FrameImages>> next_;
-};
 
 nlohmann::json FrameExtra(const FrameResult& r) {
   nlohmann::json stage_s = nlohmann::json::object(), level_s = nlohmann::json::object();
@@ -182,12 +124,6 @@ nlohmann::json FrameExtra(const FrameResult& r) {
           {"level_evaluations", level_evaluations}};
 }
 
-// Columns of sensitivity.csv: the DoF names (score units per ±1 cm / ±1°, 2 decimals).
-std::vector<io::CsvColumn> SensitivityColumns(const body::BodyModel& model) {
-  std::vector<io::CsvColumn> columns;
-  for (const std::string& name : body::DofNames(model)) columns.push_back({name, 2});
-  return columns;
-}
 
 // Where a resumed run starts: the last complete frame of pose.csv and
 // joints.csv (trimmed to agree) and the last two poses as written.
@@ -262,19 +198,7 @@ class ImageOutputs {
   std::vector<std::unique_ptr<io::MontageVideoWriter>> montages_;
 };
 
-// ParseFrameRange, its errors naming where the text came from (`file`: `key`).
-io::FrameRange Range(const std::string& text, int frame_count, const std::string& file, const std::string& key) {
-  try {
-    return io::ParseFrameRange(text, frame_count);
-  } catch (const InvalidArgument& e) {
-    throw InputError(file, key, e.what());
-  }
-}
 
-void Warn(const std::function<void(const std::string&)>& warn, const std::vector<std::string>& lines) {
-  if (warn)
-    for (const std::string& l : lines) warn(l);
-}
 
 }  // namespace
 

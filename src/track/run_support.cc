@@ -1,0 +1,39 @@
+#include "track/run_support.h"
+
+#include "core/error.h"
+#include "engine/cpu_engine.h"
+#include "engine/gpu_engine.h"
+
+namespace ellitrack::track::run_support {
+
+EngineHolder MakeEngine(const std::string& device) {
+  EngineHolder h;
+  if (device == "cpu") {
+    h.engine = std::make_unique<engine::CpuEngine>();
+  } else {
+    h.context = std::make_unique<engine::VulkanContext>(engine::ContextOptions{device});
+    h.engine = std::make_unique<engine::GpuEngine>(*h.context);
+  }
+  return h;
+}
+
+std::vector<io::CsvColumn> SensitivityColumns(const body::BodyModel& model) {
+  std::vector<io::CsvColumn> columns;
+  for (const std::string& name : body::DofNames(model)) columns.push_back({name, 2});
+  return columns;
+}
+
+io::FrameRange Range(const std::string& text, int frame_count, const std::string& file, const std::string& key) {
+  try {
+    return io::ParseFrameRange(text, frame_count);
+  } catch (const InvalidArgument& e) {
+    throw InputError(file, key, e.what());
+  }
+}
+
+void Warn(const std::function<void(const std::string&)>& warn, const std::vector<std::string>& lines) {
+  if (warn)
+    for (const std::string& l : lines) warn(l);
+}
+
+}  // namespace ellitrack::track::run_support

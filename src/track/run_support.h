@@ -1,0 +1,84 @@
+// Pieces shared by the run loops of `ellitrack track`, `render` and
+// `refine` (run.cc, run_refine.cc): the engine choice, frames read one ahead,
+// frame ranges, warnings and the sensitivity.csv columns. Internal to
+// ellitrack_track.
+#pragma once
+
+#include <functional>
+#include <future>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "body/model.h"
+#include "engine/context.h"
+#include "engine/engine.h"
+#include "engine/frame_images.h"
+#include "io/frame_csv.h"
+#include "io/frame_source.h"
+#include "track/session_inputs.h"
+
+namespace ellitrack::track::run_support {
+
+// The engine and the Vulkan context it borrows (none for the CPU twin).
+struct EngineHolder {
+  std::unique_ptr<engine::VulkanContext> context;
+  std::unique_ptr<engine::Engine> engine;
+};
+
+// "cpu": the CPU twin; else the Vulkan device whose name contains `device`
+// (ContextOptions; empty = the default choice).
+EngineHolder MakeEngine(const std::string& device);
+
+// Reads frames one ahead on a background thread: while frame f is tracked,
+// frame f + 1 is read, undistorted and packed into its pyramid. The inputs
+// are used only by that thread while a read is pending (Get waits for it
+// first), so their readers need no locking. A read's error (missing or
+// unreadable frame) is thrown by the Get that asks for that frame, at the
+// same point of the run as without reading ahead.
+class FramePrefetcher {
+ public:
+  FramePrefetcher(SessionInputs& inputs, int end_frame) : inputs_(inputs), end_(end_frame) {}  // borrows inputs
+  ~FramePrefetcher() {
+    if (next_.valid()) next_.wait();
+  }
+  FramePrefetcher(const FramePrefetcher&) = delete;
+  FramePrefetcher& operator=(const FramePrefetcher&) = delete;
+
+  std::shared_ptr<const engine::FrameImages> Get(int frame) {
+    std::shared_ptr<const engine::FrameImages> images;
+    if (next_.valid() && next_frame_ == frame) {
+      images = next_.get();
+    } else {
+      if (next_.valid()) next_.wait();  // a read ahead of another frame: let it finish, unused
+      next_ = {};
+      images = Load(frame);
+    }
+    if (frame + 1 < end_) {
+      next_frame_ = frame + 1;
+      next_ = std::async(std::launch::async, [this, f = frame + 1] { return Load(f); });
+    }
+    return images;
+  }
+
+ private:
+  std::shared_ptr<const engine::FrameImages> Load(int frame) {
+    return std::make_shared<const engine::FrameImages>(inputs_.views(), inputs_.ReadFrame(frame), inputs_.backgrounds());
+  }
+
+  SessionInputs& inputs_;
+  int end_;
+  int next_frame_ = -1;
+  std::future<std::shared_ptr<const engine::FrameImages>> next_;
+};
+
+// Columns of sensitivity.csv: the DoF names (score units per ±1 cm / ±1°, 2 decimals).
+std::vector<io::CsvColumn> SensitivityColumns(const body::BodyModel& model);
+
+// ParseFrameRange, its errors naming where the text came from (`file`: `key`).
+io::FrameRange Range(const std::string& text, int frame_count, const std::string& file, const std::string& key);
+
+// Passes each line to `warn` (which may be empty).
+void Warn(const std::function<void(const std::string&)>& warn, const std::vector<std::string>& lines);
+
+}  // namespace ellitrack::track::run_support
