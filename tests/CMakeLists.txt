@@ -12,7 +12,9 @@ function(ellitrack_add_test module name)
   target_compile_definitions(${target} PRIVATE
     ELLITRACK_DEFAULT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     ELLITRACK_DEFAULT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  catch_discover_tests(${target} TEST_PREFIX "${module}/${name}: "
+  # --warn NoTests: a test whose name filter matches nothing fails (a ';' in
+  # a TEST_CASE name splits it into two such names).
+  catch_discover_tests(${target} TEST_PREFIX "${module}/${name}: " EXTRA_ARGS --warn NoTests
     PROPERTIES ENVIRONMENT "ELLITRACK_VALIDATION=1")
 endfunction()
 

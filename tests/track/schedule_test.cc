@@ -19,7 +19,7 @@ std::uint64_t Bits(const std::vector<const char*>& segments) {
   return m;
 }
 
-TEST_CASE("default schedule: root on the torso first, then outwards; every DoF once in the hierarchy") {
+TEST_CASE("default schedule: root on the torso first, then outwards, every DoF once in the hierarchy") {
   const body::BodyModel& model = AdultModel();
   const Schedule s = DefaultSchedule(model);
   REQUIRE(s.stages.size() == 8);
@@ -198,7 +198,7 @@ TEST_CASE("schedule errors carry the table's prefix") {
                     Catch::Contains("session.toml: track.stage[0].dofs[0]"));
 }
 
-TEST_CASE("ResolveDofs: DoF names, joint names, root; empty when unknown") {
+TEST_CASE("ResolveDofs: DoF names, joint names, root, empty when unknown") {
   const body::BodyModel& model = AdultModel();
   CHECK(ResolveDofs(model, "root").size() == 6);
   CHECK(ResolveDofs(model, "l_knee").size() == 3);
