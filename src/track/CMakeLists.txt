@@ -5,6 +5,7 @@ add_library(ellitrack_track STATIC
   schedule.cc
   optimiser.cc
   sensitivity.cc
+  refine.cc
   prediction.cc
   moves.cc
   frame_tracker.cc
@@ -13,6 +14,7 @@ add_library(ellitrack_track STATIC
   session_inputs.cc
   run.cc
   run_support.cc
+  run_refine.cc
 )
 target_include_directories(ellitrack_track PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(ellitrack_track

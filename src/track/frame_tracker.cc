@@ -162,11 +162,8 @@ FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, con
   if (options.sensitivity) {
     const auto ts = std::chrono::steady_clock::now();
     const long evaluations = objective.evaluations(), calls = objective.calls();
-    std::vector<int> free_dofs;
-    for (int d = 0; d < model.DofCount(); ++d)
-      if (static_cast<std::size_t>(d) >= schedule.free.size() || schedule.free[static_cast<std::size_t>(d)]) free_dofs.push_back(d);
     result.sensitivity =
-        DofSensitivity(objective, result.pose, best_score, all_segments, 0, free_dofs, *options.sensitivity);
+        DofSensitivity(objective, result.pose, best_score, all_segments, 0, schedule.FreeDofs(), *options.sensitivity);
     result.stages.push_back(StageTiming{"sensitivity", static_cast<int>(schedule.rounds.size()), 0,
                                         objective.evaluations() - evaluations, objective.calls() - calls, best_score,
                                         Seconds(ts)});

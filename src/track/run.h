@@ -62,6 +62,48 @@ struct RunSummary {
 // pose outside the limits, bad frame range, resume mismatch).
 RunSummary RunTrack(const Session& session, const RunOptions& options);
 
+struct RefineProgress {
+  int pass = 0;          // 1-based
+  int passes = 0;
+  int done = 0;          // frames finished in this pass
+  int total = 0;         // frames per pass
+  double elapsed_s = 0;  // wall seconds since refining started
+};
+
+struct RefineRunOptions {
+  std::string dir;     // the track's output folder (its pose.csv); empty: session.output.folder
+  int passes = -1;     // < 0: session.refine.passes
+  std::string device;  // as RunOptions::device
+  std::function<void(const std::string&)> warn;         // may be empty
+  std::function<void(const RefineProgress&)> progress;  // after every frame of every pass; may be empty
+  // Checked after every frame: true ends the run, dropping the pass in
+  // progress (the files hold the last complete pass). Borrowed; may be null.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+struct RefineSummary {
+  int frames = 0;             // rows of pose.csv refined
+  int passes = 0;             // passes completed and written
+  std::vector<int> improved;  // per completed pass: frames whose estimate changed
+  std::string device;
+  double wall_s = 0;
+  bool interrupted = false;
+  std::vector<std::string> validation_messages;
+};
+
+// `ellitrack refine`: the temporal refinement (track/refine.h) of a track's
+// results. Reads DIR/pose.csv (the DoF of the session's model; rows of
+// consecutive frames are neighbours, a gap starts a new run of frames) and
+// writes after every pass, replacing them whole (write, then rename):
+//   DIR/refined/pose.csv, joints.csv, sensitivity.csv (output.sensitivity)
+//   DIR/refined/summary.json  settings (source, passes, first_round), device,
+//                             per pass and frame: previous_score, score,
+//                             improved, evaluations, wall_s
+// Each frame is searched with the session's schedule from refine.first_round
+// on and its images read again. Throws InputError for a missing or
+// malformed pose.csv, a frame outside the inputs, and as RunTrack.
+RefineSummary RunRefine(const Session& session, const RefineRunOptions& options);
+
 // Renders the poses of `pose_csv` (rows within `frames`, "" = all) into
 // out_dir/<camera>/<frame>_{model,segment,target}.png, and writes them to
 // out_dir/pose.csv with `score` recomputed: the tracker's frame score on

@@ -98,6 +98,13 @@ std::uint64_t Schedule::RenderedSegments(std::size_t round, std::size_t k) const
   return mask;
 }
 
+std::vector<int> Schedule::FreeDofs() const {
+  std::vector<int> out;
+  for (std::size_t d = 0; d < free.size(); ++d)
+    if (free[d]) out.push_back(static_cast<int>(d));
+  return out;
+}
+
 std::vector<int> ResolveDofs(const body::BodyModel& model, const std::string& name) {
   if (name == "root") return {0, 1, 2, 3, 4, 5};
   if (const int d = body::FindDof(model, name); d >= 0) return {d};

@@ -103,6 +103,8 @@ struct Schedule {
   // Bitmask (bit = segment id) of the segments stage `k` renders in round
   // `round` (see Round::whole_body); round >= rounds.size(): all of them.
   std::uint64_t RenderedSegments(std::size_t round, std::size_t k) const;
+  // Indices of the free DoF, ascending.
+  std::vector<int> FreeDofs() const;
 };
 
 // The paper's hierarchy for the standard 18-segment model: root (6 DoF,

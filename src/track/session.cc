@@ -72,6 +72,24 @@ void ParsePrediction(const Fields& f, Session& s) {
   s.prediction.max_change_deg = f.NonNegative("max_change_deg", s.prediction.max_change_deg);
 }
 
+// After the schedule: first_round must be one of its rounds.
+void ParseRefine(const Fields& f, Session& s) {
+  f.CheckKeys({"passes", "first_round"});
+  if (const auto passes = f.Integer("passes")) {
+    if (*passes < 0) f.Fail("passes", "must be >= 0");
+    s.refine.passes = *passes;
+  }
+  if (s.schedule.rounds.empty()) {  // nothing to search with
+    s.refine.passes = 0;
+    return;
+  }
+  // Default: the second round (after round 0's scans and hedges), the only one of a one-round schedule.
+  s.refine.first_round = s.schedule.rounds.size() > 1 ? 1 : 0;
+  if (const auto first = f.Integer("first_round")) s.refine.first_round = *first;
+  if (s.refine.first_round < 0 || static_cast<std::size_t>(s.refine.first_round) >= s.schedule.rounds.size())
+    f.Fail("first_round", "must be a round of the schedule (0.." + std::to_string(s.schedule.rounds.size() - 1) + ")");
+}
+
 void ParseOutput(const Fields& f, Session& s) {
   f.CheckKeys({"folder", "images", "montage", "montage_scale", "sensitivity"});
   s.output.folder = Resolve(s.dir, f.String("folder").value_or("ellitrack_out"));
@@ -111,7 +129,7 @@ Session ParseSession(const std::string& toml_text, const std::string& path, cons
   }
   const Fields top(doc, path, "");
   top.CheckKeys({"calibration", "calibration_format", "model", "frames", "fps", "fields", "camera", "initial",
-                 "lighting", "score", "prediction", "track", "output"});
+                 "lighting", "score", "prediction", "track", "refine", "output"});
   const auto calib = top.String("calibration");
   if (!calib || calib->empty()) top.Fail("calibration", "required: the camera calibration file");
   s.calibration = Resolve(s.dir, *calib);
@@ -139,6 +157,7 @@ Session ParseSession(const std::string& toml_text, const std::string& path, cons
   LoadBodyModel(top, default_model, s);
   s.schedule = ParseSchedule(top.SubTable("track", empty), s.model, path, "track");
   s.schedule_text = FormatSchedule(s.schedule, s.model);
+  ParseRefine(Fields(top.SubTable("refine", empty), path, "refine"), s);
   return s;
 }
 

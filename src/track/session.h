@@ -58,6 +58,7 @@
 #include "io/fields.h"
 #include "track/optimiser.h"
 #include "track/prediction.h"
+#include "track/refine.h"
 #include "track/schedule.h"
 
 namespace ellitrack::track {
@@ -103,6 +104,7 @@ struct Session {
   Schedule schedule;
   std::string schedule_text;   // FormatSchedule(schedule), for the summary
   OutputSpec output;
+  RefineOptions refine;        // [refine]: `ellitrack refine` (track/refine.h)
 };
 
 // Reads and checks a session file. `default_model` is the model used when

@@ -124,6 +124,47 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
     CHECK_FALSE(fs::exists(out + "/sensitivity.csv"));
     CHECK(io::ReadPoseCsv(out + "/pose.csv").rows[0].dof == poses.rows[0].dof);
   }
+  SECTION("refine: every frame searched again, kept only when it scores better, written per pass") {
+    RefineRunOptions ro;
+    ro.dir = full;
+    ro.passes = 2;
+    std::vector<RefineProgress> seen;
+    ro.progress = [&](const RefineProgress& p) { seen.push_back(p); };
+    const RefineSummary rs = RunRefine(s, ro);
+    CHECK(rs.frames == 2);
+    CHECK(rs.passes == 2);
+    CHECK(rs.validation_messages.empty());
+    REQUIRE(seen.size() == 4);
+    CHECK(seen.back().pass == 2);
+    CHECK(seen.back().done == 2);
+    const io::PoseTable refined = io::ReadPoseCsv(full + "/refined/pose.csv");
+    REQUIRE(refined.rows.size() == 2);
+    for (std::size_t f = 0; f < 2; ++f) {
+      CHECK(refined.rows[f].frame == poses.rows[f].frame);
+      CHECK(refined.rows[f].score <= poses.rows[f].score + 1e-6 * std::abs(poses.rows[f].score));
+    }
+    CHECK(io::ReadJointsCsv(full + "/refined/joints.csv").rows.size() == 2);
+    CHECK(io::ReadFrameCsv(full + "/refined/sensitivity.csv").rows.size() == 2);
+    const nlohmann::json rj = nlohmann::json::parse(ReadAll(full + "/refined/summary.json"));
+    REQUIRE(rj["passes"].size() == 2);
+    CHECK(rj["passes"][1]["frames"].size() == 2);
+    CHECK(rj["passes"][0]["improved"].get<int>() == rs.improved[0]);
+    CHECK_FALSE(fs::exists(full + "/refined/pose.csv.tmp"));
+    // A stop after the first frame drops that pass: the files keep the last complete one.
+    std::atomic<bool> stop{true};
+    RefineRunOptions stopped = ro;
+    stopped.progress = {};
+    stopped.stop = &stop;
+    const std::string before = ReadAll(full + "/refined/pose.csv");
+    const RefineSummary ri = RunRefine(s, stopped);
+    CHECK(ri.interrupted);
+    CHECK(ri.passes == 0);
+    CHECK(ReadAll(full + "/refined/pose.csv") == before);
+    // No pose.csv to refine: one line naming the file.
+    RefineRunOptions none;
+    none.dir = dir.File("nothing_here");
+    CHECK_THROWS_WITH(RunRefine(s, none), Catch::Matchers::Contains("nothing_here/pose.csv") && Catch::Matchers::Contains("track the session first"));
+  }
   SECTION("a stop request ends the run cleanly after the current frame") {
     std::atomic<bool> stop{false};
     RunOptions o2;

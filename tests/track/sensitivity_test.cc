@@ -43,7 +43,7 @@ TEST_CASE("sensitivity: w step^2 on a quadratic, one batch, NaN for DoF not aske
   CHECK_FALSE(q.out_of_limits);
 }
 
-TEST_CASE("sensitivity at a limit uses the side inside it; NaN when neither side fits") {
+TEST_CASE("sensitivity at a limit uses the side inside it, NaN when neither side fits") {
   const body::BodyModel& model = AdultModel();
   const int knee = Dof("l_knee_flexion");
   const body::Limits limits = body::DofLimits(model)[At(knee)];

@@ -62,6 +62,8 @@ TEST_CASE("a minimal session gets every default, paths relative to the session f
   CHECK(s.output.montage);
   CHECK(s.output.montage_scale == 0.5);
   CHECK(s.output.sensitivity);
+  CHECK(s.refine.passes == 2);
+  CHECK(s.refine.first_round == 1);
   CHECK(s.schedule_text == FormatSchedule(DefaultSchedule(s.model), s.model));
 }
 
@@ -113,6 +115,15 @@ TEST_CASE("session errors are one line naming the file and the key") {
   CHECK_THAT(ParseError(kMinimal + "[score]\nrbg = 1\n"), Contains("session.toml: score.rbg: unknown key"));
   CHECK_THAT(ParseError(kMinimal + "[output]\nfolder = 3\n"), Contains("output.folder: expected a string"));
   CHECK_THAT(ParseError(kMinimal + "[output]\nsensitivity = 1\n"), Contains("output.sensitivity"));
+  {  // [refine]: given, and the default first round of a one-round schedule
+    const Session r = Parse(kMinimal + "[refine]\npasses = 3\nfirst_round = 0\n");
+    CHECK(r.refine.passes == 3);
+    CHECK(r.refine.first_round == 0);
+    CHECK(Parse(kMinimal + "[[track.round]]\nlevel = 0\n").refine.first_round == 0);
+  }
+  CHECK_THAT(ParseError(kMinimal + "[refine]\npasses = -1\n"), Contains("refine.passes: must be >= 0"));
+  CHECK_THAT(ParseError(kMinimal + "[refine]\nfirst_round = 3\n"), Contains("refine.first_round: must be a round"));
+  CHECK_THAT(ParseError(kMinimal + "[refine]\npass = 1\n"), Contains("refine.pass"));
   CHECK_THAT(ParseError(std::string("fps = \"fast\"\n") + kMinimal), Contains("session.toml: fps: expected a number"));
   CHECK_THAT(ParseError(std::string("fps = -1\n") + kMinimal), Contains("fps: must be > 0"));
   CHECK_THAT(ParseError(std::string("fields = \"left\"\n") + kMinimal), Contains("fields: must be \"top\" or \"bottom\""));

@@ -1,0 +1,57 @@
+// Temporal refinement of a tracked sequence: after the forward pass (each
+// frame started from an extrapolation of the two before it), every frame is
+// searched again from the mean of its neighbours' estimates, an
+// interpolation, which is far closer to the truth than an extrapolation when
+// a limb accelerates or stops; the new estimate is kept only when its frame
+// score is lower. Passes repeat over the whole sequence, each from the
+// previous pass's estimates (all frames of a pass start from the same
+// estimates: the result does not depend on the order).
+//
+// Measured on the three synthetic motions (docs/track.md): the search from
+// an extrapolated start ends in minima whose errors sit in weakly observed
+// DoF, different from frame to frame; started between two such neighbours
+// it finds lower-scoring poses in most frames, and since the truth scores
+// better than the tracked poses, lower scores mean smaller errors on
+// average. Poses: metres / degrees (body/model.h layout).
+#pragma once
+
+#include <vector>
+
+#include "body/model.h"
+#include "engine/engine.h"
+#include "track/frame_tracker.h"
+#include "track/schedule.h"
+
+namespace ellitrack::track {
+
+struct RefineOptions {
+  int passes = 2;       // >= 0; 0 = no refinement
+  int first_round = 1;  // the schedule's rounds from this index on (round 0's scans and hedges are for far starts)
+};
+
+// Start of each frame in one pass: frames with both neighbours in the
+// sequence start at the mean of their DoF (clamped into the limits), the
+// first and the last at their own estimate. Angles are never wrapped (the
+// tracker's are continuous in time). Throws InvalidArgument for poses of
+// the wrong size.
+std::vector<body::Pose> RefineStarts(const body::BodyModel& model, const std::vector<body::Pose>& poses);
+
+// `schedule` with only the rounds from `first_round` on. Throws
+// InvalidArgument unless 0 <= first_round < rounds.size().
+Schedule RefineSchedule(const Schedule& schedule, int first_round);
+
+struct RefinedFrame {
+  FrameResult result;      // the kept estimate: the new search's, or `previous` with its score
+  bool improved = false;   // the new search's frame score beat previous's
+  double previous_score = 0.0;
+};
+
+// One frame of a pass: TrackFrame from `start` with `schedule`, and the
+// frame score of `previous` (level 0, every scheduled segment: the score of
+// pose.csv); the lower one is kept. With options.sensitivity the kept
+// estimate's sensitivity is returned either way. The engine must have this
+// frame's images set. Borrows everything.
+RefinedFrame RefineFrame(engine::Engine& engine, const body::BodyModel& model, const Schedule& schedule,
+                         const body::Pose& start, const body::Pose& previous, const TrackOptions& options);
+
+}  // namespace ellitrack::track

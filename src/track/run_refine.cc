@@ -1,0 +1,161 @@
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "body/kinematics.h"
+#include "core/error.h"
+#include "io/result_csv.h"
+#include "track/refine.h"
+#include "track/run.h"
+#include "track/run_support.h"
+#include "track/session_inputs.h"
+
+namespace ellitrack::track {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+// Starts of one pass: RefineStarts over each run of consecutive frames.
+std::vector<body::Pose> PassStarts(const body::BodyModel& model, const std::vector<int>& frames,
+                                   const std::vector<body::Pose>& poses) {
+  std::vector<body::Pose> starts;
+  std::size_t begin = 0;
+  for (std::size_t i = 1; i <= frames.size(); ++i) {
+    if (i < frames.size() && frames[i] == frames[i - 1] + 1) continue;
+    const std::vector<body::Pose> run(poses.begin() + static_cast<std::ptrdiff_t>(begin),
+                                      poses.begin() + static_cast<std::ptrdiff_t>(i));
+    for (body::Pose& p : RefineStarts(model, run)) starts.push_back(std::move(p));
+    begin = i;
+  }
+  return starts;
+}
+
+// Writes `path` whole through a temporary file and a rename: a reader (or
+// an interrupted run) sees the old file or the new one, never half of one.
+template <typename WriteFn>
+void ReplaceFile(const std::string& path, WriteFn write) {
+  const std::string tmp = path + ".tmp";
+  write(tmp);
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw InputError(path, "", "cannot replace the file: " + ec.message());
+}
+
+}  // namespace
+
+RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
+  using namespace run_support;
+  const auto start_time = Clock::now();
+  const std::string dir = options.dir.empty() ? s.output.folder : options.dir;
+  const std::string source = (fs::path(dir) / "pose.csv").string();
+  if (!fs::exists(source)) throw InputError(source, "", "no such file: track the session first (ellitrack track)");
+  const io::PoseTable table = io::ReadPoseCsv(source);
+  if (table.dof_names != body::DofNames(s.model))
+    throw InputError(source, "line 1", "its DoF columns do not match the model " + s.model_file);
+  const int passes = options.passes >= 0 ? options.passes : s.refine.passes;
+  const Schedule schedule = RefineSchedule(s.schedule, s.refine.first_round);
+
+  SessionInputs in(s);
+  Warn(options.warn, in.warnings());
+  std::vector<int> frames;
+  std::vector<double> times;
+  std::vector<body::Pose> poses;
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const io::PoseRow& row = table.rows[i];
+    if (row.frame < 0 || row.frame >= in.frame_count())
+      throw InputError(source, "line " + std::to_string(i + 2), "frame " + std::to_string(row.frame) +
+                                                                       " is not among the session's " +
+                                                                       std::to_string(in.frame_count()) + " frames");
+    frames.push_back(row.frame);
+    times.push_back(row.time);
+    poses.push_back(body::ClampToLimits(s.model, body::Pose{row.dof}));
+  }
+  RefineSummary summary;
+  summary.frames = static_cast<int>(poses.size());
+  EngineHolder engine = MakeEngine(options.device);
+  engine.engine->SetScene(in.views(), SessionLighting(s, in.cameras()));
+  summary.device = engine.engine->name();
+
+  const fs::path out = fs::path(dir) / "refined";
+  fs::create_directories(out);
+  TrackOptions track;
+  track.score = s.score;
+  if (s.output.sensitivity) track.sensitivity = SensitivityOptions{};
+  nlohmann::json json = {{"settings",
+                          {{"source", source},
+                           {"passes", passes},
+                           {"first_round", s.refine.first_round},
+                           {"schedule", s.schedule_text}}},
+                         {"device", summary.device},
+                         {"passes", nlohmann::json::array()}};
+  std::vector<double> scores(poses.size(), 0.0);
+  for (std::size_t i = 0; i < table.rows.size(); ++i) scores[i] = table.rows[i].score;
+  std::vector<std::vector<double>> sensitivity(poses.size());
+  for (int pass = 1; pass <= passes; ++pass) {
+    const std::vector<body::Pose> starts = PassStarts(s.model, frames, poses);
+    std::vector<body::Pose> next(poses.size());
+    std::vector<double> next_scores(poses.size());
+    nlohmann::json per_frame = nlohmann::json::array();
+    int improved = 0;
+    FramePrefetcher prefetch(in, in.frame_count());
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      engine.engine->SetImages(prefetch.Get(frames[i]));
+      const RefinedFrame r = RefineFrame(*engine.engine, s.model, schedule, starts[i], poses[i], track);
+      next[i] = r.result.pose;
+      next_scores[i] = r.result.score;
+      sensitivity[i] = r.result.sensitivity;
+      improved += r.improved ? 1 : 0;
+      per_frame.push_back({{"frame", frames[i]},
+                           {"previous_score", r.previous_score},
+                           {"score", r.result.score},
+                           {"improved", r.improved},
+                           {"evaluations", r.result.evaluations},
+                           {"wall_s", r.result.wall_s}});
+      if (options.progress)
+        options.progress({pass, passes, static_cast<int>(i) + 1, static_cast<int>(poses.size()), Seconds(start_time)});
+      if (options.stop && options.stop->load()) {
+        summary.interrupted = true;
+        break;
+      }
+    }
+    if (summary.interrupted) break;
+    poses = std::move(next);
+    scores = std::move(next_scores);
+    // The pass's results, each file replaced whole.
+    ReplaceFile((out / "pose.csv").string(), [&](const std::string& path) {
+      io::PoseCsvWriter w(path, body::DofNames(s.model));
+      for (std::size_t i = 0; i < poses.size(); ++i) w.Write(frames[i], times[i], poses[i].dof, scores[i]);
+    });
+    ReplaceFile((out / "joints.csv").string(), [&](const std::string& path) {
+      io::JointsCsvWriter w(path, body::PointNames(s.model));
+      for (std::size_t i = 0; i < poses.size(); ++i) w.Write(frames[i], times[i], body::JointCentres(s.model, poses[i]));
+    });
+    if (s.output.sensitivity)
+      ReplaceFile((out / "sensitivity.csv").string(), [&](const std::string& path) {
+        io::FrameCsvWriter w(path, SensitivityColumns(s.model), io::FrameCsvWriter::Mode::kCreate);
+        for (std::size_t i = 0; i < poses.size(); ++i) w.Write(frames[i], times[i], sensitivity[i]);
+      });
+    json["passes"].push_back({{"pass", pass}, {"improved", improved}, {"frames", per_frame}});
+    ReplaceFile((out / "summary.json").string(), [&](const std::string& path) {
+      std::ofstream f(path);
+      f << json.dump(2) << "\n";
+      f.close();
+      if (!f) throw InputError(path, "", "cannot write file");
+    });
+    summary.improved.push_back(improved);
+    ++summary.passes;
+  }
+  if (engine.context) summary.validation_messages = engine.context->TakeValidationMessages();
+  summary.wall_s = Seconds(start_time);
+  return summary;
+}
+
+}  // namespace ellitrack::track

@@ -1,0 +1,98 @@
+#include "track/refine.h"
+
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "core/error.h"
+#include "engine/cpu_engine.h"
+#include "synthetic_sequence.h"
+
+namespace ellitrack::track {
+namespace {
+
+using testing::AdultModel;
+
+std::size_t At(const char* name) { return static_cast<std::size_t>(body::FindDof(AdultModel(), name)); }
+
+TEST_CASE("refine starts: the neighbours' mean inside a run, the ends as they are") {
+  const body::BodyModel& model = AdultModel();
+  std::vector<body::Pose> poses(4, body::ZeroPose(model));
+  for (int i = 0; i < 4; ++i) {
+    poses[static_cast<std::size_t>(i)].dof[At("root_x")] = 0.1 * i * i;
+    poses[static_cast<std::size_t>(i)].dof[At("l_shoulder_abduction")] = 30.0 * i;
+  }
+  // The knee at its lower limit in frame 0: the mean with frame 2 stays inside the limits.
+  const double knee_min = body::DofLimits(model)[At("l_knee_flexion")].min;
+  poses[0].dof[At("l_knee_flexion")] = knee_min;
+  poses[2].dof[At("l_knee_flexion")] = knee_min + 10.0;
+  const std::vector<body::Pose> s = RefineStarts(model, poses);
+  REQUIRE(s.size() == 4);
+  CHECK(s[0].dof == poses[0].dof);
+  CHECK(s[3].dof == poses[3].dof);
+  CHECK(s[1].dof[At("root_x")] == Approx(0.5 * (0.0 + 0.4)));  // not 0.1: an interpolation of the neighbours
+  CHECK(s[2].dof[At("root_x")] == Approx(0.5 * (0.1 + 0.9)));
+  CHECK(s[1].dof[At("l_shoulder_abduction")] == Approx(30.0));
+  CHECK(s[1].dof[At("l_knee_flexion")] == Approx(knee_min + 5.0));
+  CHECK(body::LimitViolations(model, s[1]).empty());
+  CHECK(RefineStarts(model, {}).empty());
+  CHECK(RefineStarts(model, {poses[0]})[0].dof == poses[0].dof);
+  CHECK_THROWS_AS(RefineStarts(model, {body::Pose{{1.0}}}), InvalidArgument);
+}
+
+TEST_CASE("refine schedule: the rounds from first_round on") {
+  const Schedule full = DefaultSchedule(AdultModel());
+  const Schedule s = RefineSchedule(full, 1);
+  REQUIRE(s.rounds.size() == full.rounds.size() - 1);
+  CHECK(s.rounds[0].level == full.rounds[1].level);
+  CHECK(s.stages.size() == full.stages.size());
+  CHECK(RefineSchedule(full, 0).rounds.size() == full.rounds.size());
+  CHECK_THROWS_AS(RefineSchedule(full, -1), InvalidArgument);
+  CHECK_THROWS_AS(RefineSchedule(full, static_cast<int>(full.rounds.size())), InvalidArgument);
+}
+
+// One frame of MakeSequence(1, 96, 72), the default schedule from round 1 on.
+struct RefineScene {
+  testing::SyntheticSequence seq = testing::MakeSequence(1, 96, 72);
+  engine::CpuEngine cpu;
+  Schedule schedule = RefineSchedule(DefaultSchedule(AdultModel()), 1);
+  TrackOptions options;
+  RefineScene() {
+    cpu.SetScene(seq.views, seq.lighting);
+    cpu.SetImages(seq.Images(0));
+    options.score.weights.background = true;
+  }
+};
+
+TEST_CASE("refine frame: a better start replaces the estimate, a worse search keeps it") {
+  const body::BodyModel& model = AdultModel();
+  RefineScene t;
+  const body::Pose truth = t.seq.truth[0], off = testing::PerturbedStart(model);
+
+  SECTION("started at the truth, a perturbed estimate is replaced") {
+    const RefinedFrame r = RefineFrame(t.cpu, model, t.schedule, truth, off, t.options);
+    CHECK(r.improved);
+    CHECK(r.result.score < r.previous_score);
+    CHECK(std::abs(r.result.pose.dof[At("root_x")] - truth.dof[At("root_x")]) < 0.01);
+    CHECK(r.result.evaluations > 0);
+  }
+  SECTION("a search that cannot move keeps the estimate, with its own score and sensitivity") {
+    Schedule frozen = t.schedule;
+    frozen.free.assign(frozen.free.size(), false);  // nothing to search: the start is the result
+    t.options.sensitivity = SensitivityOptions{};
+    const RefinedFrame r = RefineFrame(t.cpu, model, frozen, off, truth, t.options);
+    CHECK_FALSE(r.improved);
+    CHECK(r.result.pose.dof == truth.dof);
+    CHECK(r.result.score == r.previous_score);
+    // Sensitivity at the kept pose: every DoF held, so none probed.
+    REQUIRE(r.result.sensitivity.size() == static_cast<std::size_t>(model.DofCount()));
+    for (double v : r.result.sensitivity) CHECK(std::isnan(v));
+  }
+  SECTION("started at the estimate itself, never worse") {
+    const RefinedFrame r = RefineFrame(t.cpu, model, t.schedule, off, off, t.options);
+    CHECK(r.result.score <= r.previous_score);
+  }
+}
+
+}  // namespace
+}  // namespace ellitrack::track
