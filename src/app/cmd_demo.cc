@@ -43,6 +43,7 @@ namespace fs = std::filesystem;
 struct DemoArgs {
   std::string out, motion = "half_twisting_somersault", scene, frames = ":", device;
   double scale = 1.0, noise = 2.0, blur = 0.5;
+  int passes = -1;  // refinement passes; < 0: the session's default
   bool quiet = false;
 };
 
@@ -59,6 +60,26 @@ std::string MakeOutDir(const std::string& requested) {
   std::string templ = (fs::temp_directory_path() / "ellitrack-demo-XXXXXX").string();
   if (!mkdtemp(templ.data())) throw InputError(templ, "", "cannot create a temporary folder");
   return templ;
+}
+
+// One result folder (pose.csv, joints.csv) against the truth's.
+struct Result {
+  eval::PoseComparison poses;
+  eval::JointsComparison joints;
+  bool met = true;  // every moved variable within the goals
+};
+
+Result Compare(const std::string& dir, const std::string& synth_dir, const std::vector<std::string>& moved,
+               const io::PoseTable& truth) {
+  Result r;
+  r.poses = eval::ComparePoses(io::ReadPoseCsv(dir + "/pose.csv"), truth, moved, dir + "/pose.csv",
+                               synth_dir + "/truth.csv");
+  r.joints = eval::CompareJointsFiles(dir + "/joints.csv", synth_dir + "/joints.csv");
+  for (const eval::VariableError& v : r.poses.variables) {
+    const bool mm = v.unit == eval::Unit::kMillimetre;
+    r.met = r.met && v.rms_error <= (mm ? kGoalRmsMm : kGoalRmsDeg) && v.max_error <= (mm ? kGoalMaxMm : kGoalMaxDeg);
+  }
+  return r;
 }
 
 void Run(const DemoArgs& a) {
@@ -96,26 +117,42 @@ void Run(const DemoArgs& a) {
   const track::RunSummary run = track::RunTrack(session, ro);
   for (const std::string& m : run.validation_messages) PrintWarning("Vulkan validation: " + m);
 
-  // 3. Compare with the truth.
-  const std::string tracked = ro.out_dir + "/pose.csv", truth = so.out_dir + "/truth.csv";
+  // 3. Refine it, as `ellitrack refine DIR/synth/session.toml --out DIR/track` would.
+  track::RefineRunOptions rr;
+  rr.dir = ro.out_dir;
+  rr.passes = a.passes;
+  rr.device = a.device;
+  rr.warn = PrintWarning;
+  if (show) rr.progress = PrintRefineProgress;
+  const int passes = a.passes >= 0 ? a.passes : session.refine.passes;
+  if (!a.quiet && passes > 0)
+    std::printf("demo: refining (%d passes, each frame searched again from its neighbours' mean) -> %s/refined\n",
+                passes, ro.out_dir.c_str());
+  const track::RefineSummary refined = track::RunRefine(session, rr);
+  for (const std::string& m : refined.validation_messages) PrintWarning("Vulkan validation: " + m);
+
+  // 4. Compare with the truth: the forward pass and the refined result.
+  const std::string truth = so.out_dir + "/truth.csv";
   const io::PoseTable truth_table = io::ReadPoseCsv(truth);
   const std::vector<std::string> moved = eval::VaryingVariables(truth_table);
   if (moved.empty()) throw InputError(truth, "", "no variable changes over the frames (pick more than one frame)");
-  const eval::PoseComparison pc = eval::ComparePoses(io::ReadPoseCsv(tracked), truth_table, moved, tracked, truth);
-  const eval::JointsComparison jc = eval::CompareJointsFiles(ro.out_dir + "/joints.csv", so.out_dir + "/joints.csv");
-  const double s_per_frame = run.frames > 0 ? run.wall_s / run.frames : 0.0;
-  bool met = true;
-  for (const eval::VariableError& v : pc.variables) {
-    const bool mm = v.unit == eval::Unit::kMillimetre;
-    met = met && v.rms_error <= (mm ? kGoalRmsMm : kGoalRmsDeg) && v.max_error <= (mm ? kGoalMaxMm : kGoalMaxDeg);
-  }
+  const Result forward = Compare(ro.out_dir, so.out_dir, moved, truth_table);
+  const std::string refined_dir = ro.out_dir + "/refined";
+  const bool have_refined = refined.passes > 0;
+  const Result final_result = have_refined ? Compare(refined_dir, so.out_dir, moved, truth_table) : forward;
+  const double track_s = run.frames > 0 ? run.wall_s / run.frames : 0.0;
+  const double refine_s = refined.frames > 0 ? refined.wall_s / refined.frames : 0.0;
   nlohmann::json j;
-  j["poses"] = eval::ToJson(pc);
-  j["joints"] = eval::ToJson(jc);
-  j["seconds_per_frame"] = s_per_frame;
+  j["poses"] = eval::ToJson(final_result.poses);
+  j["joints"] = eval::ToJson(final_result.joints);
+  j["refine_passes"] = refined.passes;
+  j["forward"] = {{"poses", eval::ToJson(forward.poses)}, {"joints", eval::ToJson(forward.joints)}};
+  j["seconds_per_frame"] = track_s + refine_s;
+  j["track_seconds_per_frame"] = track_s;
+  j["refine_seconds_per_frame"] = refine_s;
   j["device"] = run.device;
   j["goals"] = {{"rms_mm", kGoalRmsMm}, {"rms_deg", kGoalRmsDeg}, {"max_mm", kGoalMaxMm}, {"max_deg", kGoalMaxDeg},
-                {"met", met}};
+                {"met", final_result.met}};
   const std::string json_file = out + "/comparison.json";
   {
     std::ofstream json(json_file);
@@ -124,11 +161,17 @@ void Run(const DemoArgs& a) {
     if (!json) throw InputError(json_file, "", "cannot write file");
   }
   if (a.quiet) return;
-  std::printf("\n%s\n%s\n", eval::FormatTable(pc).c_str(), eval::FormatTable(jc).c_str());
-  std::printf("time: %.2f s per frame (%d frames, %s)\n", s_per_frame, run.frames, run.device.c_str());
+  std::printf("\n%s%s\n%s\n", have_refined ? "refined result:\n" : "",
+              eval::FormatTable(final_result.poses).c_str(), eval::FormatTable(final_result.joints).c_str());
+  if (have_refined)
+    std::printf("forward pass alone: all joints RMS %.1f mm, max %.1f mm (refined: %.1f, %.1f)\n",
+                forward.joints.rms_mm, forward.joints.max_mm, final_result.joints.rms_mm,
+                final_result.joints.max_mm);
+  std::printf("time: %.2f s per frame tracking + %.2f s refining (%d frames, %s)\n", track_s, refine_s, run.frames,
+              run.device.c_str());
   std::printf("goals (RMS <= %g mm / %g deg, max <= %g mm / %g deg on every moved variable): %s\n", kGoalRmsMm,
-              kGoalRmsDeg, kGoalMaxMm, kGoalMaxDeg, met ? "met" : "not met");
-  const std::string sensitivity = ro.out_dir + "/sensitivity.csv";
+              kGoalRmsDeg, kGoalMaxMm, kGoalMaxDeg, final_result.met ? "met" : "not met");
+  const std::string sensitivity = (have_refined ? refined_dir : ro.out_dir) + "/sensitivity.csv";
   if (fs::exists(sensitivity)) {
     const std::vector<eval::DofMedian> least = eval::MedianSensitivity(io::ReadFrameCsv(sensitivity));
     std::printf("least determined by the images (median score rise for +-1 deg or +-1 cm, %s):", sensitivity.c_str());
@@ -137,7 +180,7 @@ void Run(const DemoArgs& a) {
     if (!least.empty()) std::printf("; most: %s %.0f", least.back().name.c_str(), least.back().median);
     std::printf("\n");
   }
-  std::printf("montage videos (video | model | target through the mask): %s/montage_<camera>.avi\n",
+  std::printf("montage videos of the forward pass (video | model | target through the mask): %s/montage_<camera>.avi\n",
               ro.out_dir.c_str());
   std::printf("figures as JSON: %s\n", json_file.c_str());
 }
@@ -156,6 +199,8 @@ void AddDemoCommand(CLI::App& app) {
   cmd->add_option("--frames", args->frames, "Motion rows A:B (default: all)");
   cmd->add_option("--noise", args->noise, "Sensor noise sigma, grey levels of 255 (default 2)");
   cmd->add_option("--blur", args->blur, "Gaussian blur sigma, pixels (default 0.5)");
+  cmd->add_option("--passes", args->passes, "Refinement passes (default: the session's refine.passes; 0: none)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--device", args->device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
   cmd->add_flag("--quiet", args->quiet, "Only errors; the figures are in DIR/comparison.json");
   cmd->callback([args] { Run(*args); });

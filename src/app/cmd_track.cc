@@ -4,6 +4,9 @@
 // (track/run.h). Progress (frames done, fields/s, ETA) goes to stderr when it
 // is a terminal; --quiet silences it and the closing line. SIGINT / SIGTERM
 // stop after the current frame with the outputs closed (exit code 130).
+// `ellitrack refine SESSION.toml [--out DIR] [--passes N] [--device NAME]
+//  [--quiet]`: the temporal refinement of a track's results into
+// DIR/refined/ (track/run.h RunRefine); a stop drops the pass in progress.
 #include <signal.h>
 #include <unistd.h>
 
@@ -47,6 +50,11 @@ void PrintProgress(const track::Progress& p) {
   std::fflush(stderr);
 }
 
+void PrintRefineProgress(const track::RefineProgress& p) {
+  std::fprintf(stderr, "\rrefine: pass %d/%d, %d/%d frames, %.0f s ", p.pass, p.passes, p.done, p.total, p.elapsed_s);
+  if (p.pass == p.passes && p.done == p.total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
 
 namespace {
 
@@ -96,7 +104,46 @@ void RunTrackCommand(const TrackArgs& a) {
                 s.wall_s, s.wall_s / s.frames, s.device.c_str(), out.c_str());
 }
 
+struct RefineArgs {
+  std::string session;
+  track::RefineRunOptions run;
+  bool quiet = false;
+};
+
+void RunRefineCommand(const RefineArgs& a) {
+  const track::Session session = track::LoadSession(a.session, DefaultModelPath());
+  track::RefineRunOptions run = a.run;
+  run.warn = PrintWarning;
+  if (!a.quiet && isatty(STDERR_FILENO)) run.progress = PrintRefineProgress;
+  run.stop = &g_stop;
+  InstallStopHandler();
+  const track::RefineSummary s = track::RunRefine(session, run);
+  for (const std::string& m : s.validation_messages) PrintWarning("Vulkan validation: " + m);
+  const std::string dir = (run.dir.empty() ? session.output.folder : run.dir) + "/refined";
+  if (s.interrupted) {
+    std::fprintf(stderr, "\nellitrack: interrupted; %s holds %d complete passes\n", dir.c_str(), s.passes);
+    throw ExitCode{130};
+  }
+  if (a.quiet) return;
+  std::printf("refined %d frames in %d passes (estimates changed:", s.frames, s.passes);
+  for (int n : s.improved) std::printf(" %d", n);
+  std::printf(") in %.1f s on %s; outputs in %s\n", s.wall_s, s.device.c_str(), dir.c_str());
+}
+
 }  // namespace
+
+void AddRefineCommand(CLI::App& app) {
+  auto args = std::make_shared<RefineArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "refine", "Search every tracked frame again from its neighbours' mean, keep what scores better (DIR/refined/)");
+  cmd->add_option("session", args->session, "Session file (TOML), see docs/session.md")->required();
+  cmd->add_option("--out", args->run.dir, "The track's output folder (default: the session's output.folder)");
+  cmd->add_option("--passes", args->run.passes, "Passes over the sequence (default: the session's refine.passes)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--device", args->run.device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
+  cmd->add_flag("--quiet", args->quiet, "No progress, no closing line");
+  cmd->callback([args] { RunRefineCommand(*args); });
+}
 
 void AddTrackCommand(CLI::App& app) {
   auto args = std::make_shared<TrackArgs>();

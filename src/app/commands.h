@@ -9,6 +9,7 @@
 
 namespace ellitrack::track {
 struct Progress;
+struct RefineProgress;
 }
 
 namespace ellitrack::app {
@@ -16,6 +17,7 @@ namespace ellitrack::app {
 void AddBenchCommand(CLI::App& app);
 void AddModelCommand(CLI::App& app);
 void AddTrackCommand(CLI::App& app);
+void AddRefineCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 void AddCompareCommand(CLI::App& app);
 void AddSynthCommand(CLI::App& app);
@@ -35,6 +37,7 @@ struct ExitCode {
 
 // A one-line progress bar on stderr (frames done, fields/s, ETA).
 void PrintProgress(const track::Progress& p);
+void PrintRefineProgress(const track::RefineProgress& p);
 // "synth: done/total frames" on stderr, one line rewritten.
 void PrintSynthProgress(int done, int total);
 

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   ellitrack::app::AddBenchCommand(app);
   ellitrack::app::AddModelCommand(app);
   ellitrack::app::AddTrackCommand(app);
+  ellitrack::app::AddRefineCommand(app);
   ellitrack::app::AddRenderCommand(app);
   ellitrack::app::AddCompareCommand(app);
   ellitrack::app::AddSynthCommand(app);

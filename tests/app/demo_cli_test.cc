@@ -36,14 +36,20 @@ TEST_CASE("ellitrack demo renders, tracks and compares (reduced: 3 frames, 384x2
   REQUIRE(code == 0);
   CHECK_THAT(out, Contains("pelvis somersault") && Contains("L-arm abduction") && Contains("s per frame"));
   for (const char* f : {"synth/truth.csv", "synth/session.toml", "synth/front/0002.png", "track/pose.csv",
-                        "track/joints.csv", "track/summary.json", "track/montage_side.avi", "comparison.json"})
+                        "track/joints.csv", "track/summary.json", "track/montage_side.avi", "track/sensitivity.csv",
+                        "track/refined/pose.csv", "track/refined/joints.csv", "track/refined/summary.json",
+                        "comparison.json"})
     CHECK(fs::exists(fs::path(out_dir) / f));
+  CHECK_THAT(out, Contains("refined result") && Contains("forward pass alone") && Contains("least determined"));
   const nlohmann::json j = nlohmann::json::parse(Slurp(out_dir + "/comparison.json"));
+  CHECK(j["refine_passes"].get<int>() == 2);
+  // The refined result is the reported one; the forward pass's is kept beside it.
+  CHECK(j["forward"]["joints"]["rms_mm"].get<double>() > 0.0);
   REQUIRE(j["poses"]["frames"].size() == 3);
   // Bounds at half size (about 10 mm per pixel at the subject), with the
-  // mismatched capsule body, noise 2/255 and 0.5 px blur (measured: pelvis
-  // 7.3 mm, root angles 2.7 deg, thighs 5.8 deg; joint centres RMS 12.9 mm,
-  // max 33 mm). The arms are checked through their joint centres: with an
+  // mismatched capsule body, noise 2/255 and 0.5 px blur (measured after
+  // the refinement: pelvis 7.3 mm, root angles 2.7 deg, thighs 5.8 deg;
+  // joint centres RMS 11.3 mm, max 25 mm; the forward pass 11.8 / 28 mm). The arms are checked through their joint centres: with an
   // arm overhead (frames 0-1) abduction 170 and flexion 170 point it the same
   // way, told apart only by its rotation about its long axis, so their
   // angles are not a fair test (README). A lost limb or a broken search
