@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -80,16 +81,26 @@ void InstallStopHandler() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
+// A run's hooks: warnings to stderr, `progress` on a terminal unless quiet,
+// a clean stop on SIGINT / SIGTERM.
+template <typename Options, typename ProgressFn>
+void AttachHooks(Options& run, bool quiet, ProgressFn progress) {
+  run.warn = PrintWarning;
+  if (!quiet && isatty(STDERR_FILENO)) run.progress = progress;
+  run.stop = &g_stop;
+  InstallStopHandler();
+}
+
+void PrintValidation(const std::vector<std::string>& messages) {
+  for (const std::string& m : messages) PrintWarning("Vulkan validation: " + m);
+}
 
 void RunTrackCommand(const TrackArgs& a) {
   const track::Session session = track::LoadSession(a.session, DefaultModelPath());
   track::RunOptions run = a.run;
-  run.warn = PrintWarning;
-  if (!a.quiet && isatty(STDERR_FILENO)) run.progress = PrintProgress;
-  run.stop = &g_stop;
-  InstallStopHandler();
+  AttachHooks(run, a.quiet, PrintProgress);
   const track::RunSummary s = track::RunTrack(session, run);
-  for (const std::string& m : s.validation_messages) PrintWarning("Vulkan validation: " + m);
+  PrintValidation(s.validation_messages);
   const std::string out = run.out_dir.empty() ? session.output.folder : run.out_dir;
   if (s.interrupted) {
     std::fprintf(stderr, "\nellitrack: interrupted after %d frames (last %d); continue with --resume\n", s.frames,
@@ -113,12 +124,9 @@ struct RefineArgs {
 void RunRefineCommand(const RefineArgs& a) {
   const track::Session session = track::LoadSession(a.session, DefaultModelPath());
   track::RefineRunOptions run = a.run;
-  run.warn = PrintWarning;
-  if (!a.quiet && isatty(STDERR_FILENO)) run.progress = PrintRefineProgress;
-  run.stop = &g_stop;
-  InstallStopHandler();
+  AttachHooks(run, a.quiet, PrintRefineProgress);
   const track::RefineSummary s = track::RunRefine(session, run);
-  for (const std::string& m : s.validation_messages) PrintWarning("Vulkan validation: " + m);
+  PrintValidation(s.validation_messages);
   const std::string dir = (run.dir.empty() ? session.output.folder : run.dir) + "/refined";
   if (s.interrupted) {
     std::fprintf(stderr, "\nellitrack: interrupted; %s holds %d complete passes\n", dir.c_str(), s.passes);

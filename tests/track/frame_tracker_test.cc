@@ -270,13 +270,9 @@ namespace {
 // One frame of MakeSequence(1, 96, 72) on the CPU twin, images set, and the
 // default schedule cut to one round at full resolution (judged at the level
 // it searches: a round that worsens level 0 is undone).
-struct TinyFrame {
-  testing::SyntheticSequence seq = MakeSequence(1, 96, 72);
-  engine::CpuEngine cpu;
+struct TinyFrame : testing::OneFrame {
   Schedule schedule = DefaultSchedule(AdultModel());
-  TinyFrame() {
-    cpu.SetScene(seq.views, seq.lighting);
-    cpu.SetImages(seq.Images(0));
+  TinyFrame() : OneFrame(96, 72) {
     schedule.rounds.resize(1);
     schedule.rounds[0].level = 0;
   }
@@ -303,17 +299,7 @@ TEST_CASE("DoF the schedule holds fixed stay at the start pose") {
 namespace ellitrack::track {
 namespace {
 
-// One frame of MakeSequence(1, 160, 120) on the CPU twin, images set.
-struct OneFrame {
-  testing::SyntheticSequence seq = MakeSequence(1, 160, 120);
-  engine::CpuEngine cpu;
-  TrackOptions options;
-  OneFrame() {
-    cpu.SetScene(seq.views, seq.lighting);
-    cpu.SetImages(seq.Images(0));
-    options.score.weights.background = true;
-  }
-};
+using testing::OneFrame;
 
 TEST_CASE("a frame started at the truth ends with a frame score no worse than the truth's") {
   const body::BodyModel& model = AdultModel();

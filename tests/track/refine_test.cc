@@ -52,16 +52,9 @@ TEST_CASE("refine schedule: the rounds from first_round on") {
 }
 
 // One frame of MakeSequence(1, 96, 72), the default schedule from round 1 on.
-struct RefineScene {
-  testing::SyntheticSequence seq = testing::MakeSequence(1, 96, 72);
-  engine::CpuEngine cpu;
+struct RefineScene : testing::OneFrame {
   Schedule schedule = RefineSchedule(DefaultSchedule(AdultModel()), 1);
-  TrackOptions options;
-  RefineScene() {
-    cpu.SetScene(seq.views, seq.lighting);
-    cpu.SetImages(seq.Images(0));
-    options.score.weights.background = true;
-  }
+  RefineScene() : OneFrame(96, 72) {}
 };
 
 TEST_CASE("refine frame: a better start replaces the estimate, a worse search keeps it") {

@@ -20,6 +20,7 @@
 #include "engine/cpu_engine.h"
 #include "engine/frame_images.h"
 #include "engine/synthetic_scene.h"
+#include "track/frame_tracker.h"
 
 namespace ellitrack::track::testing {
 
@@ -136,5 +137,18 @@ inline SyntheticSequence MakeSequence(int frames, int width = 160, int height = 
   }
   return s;
 }
+
+// One frame of MakeSequence(1, width, height) on the CPU twin, its images
+// set, scored with the background term (`options`).
+struct OneFrame {
+  SyntheticSequence seq;
+  engine::CpuEngine cpu;
+  TrackOptions options;
+  explicit OneFrame(int width = 160, int height = 120) : seq(MakeSequence(1, width, height)) {
+    cpu.SetScene(seq.views, seq.lighting);
+    cpu.SetImages(seq.Images(0));
+    options.score.weights.background = true;
+  }
+};
 
 }  // namespace ellitrack::track::testing
