@@ -26,7 +26,9 @@ namespace ellitrack::track {
 
 struct RefineOptions {
   int passes = 2;       // >= 0; 0 = no refinement
-  int first_round = 1;  // the schedule's rounds from this index on (round 0's scans and hedges are for far starts)
+  // The schedule's rounds from this index on; the first of them also runs
+  // the stages' joint scans (TrackFrame: round 0), at its level (1/2 by default).
+  int first_round = 1;
 };
 
 // Start of each frame in one pass: frames with both neighbours in the
