@@ -200,7 +200,7 @@ void AddDemoCommand(CLI::App& app) {
   cmd->add_option("--noise", args->noise, "Sensor noise sigma, grey levels of 255 (default 2)");
   cmd->add_option("--blur", args->blur, "Gaussian blur sigma, pixels (default 0.5)");
   cmd->add_option("--passes", args->passes, "Refinement passes (default: the session's refine.passes; 0: none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 100));
   cmd->add_option("--device", args->device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
   cmd->add_flag("--quiet", args->quiet, "Only errors; the figures are in DIR/comparison.json");
   cmd->callback([args] { Run(*args); });

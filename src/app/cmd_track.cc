@@ -147,7 +147,7 @@ void AddRefineCommand(CLI::App& app) {
   cmd->add_option("session", args->session, "Session file (TOML), see docs/session.md")->required();
   cmd->add_option("--out", args->run.dir, "The track's output folder (default: the session's output.folder)");
   cmd->add_option("--passes", args->run.passes, "Passes over the sequence (default: the session's refine.passes)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 100));
   cmd->add_option("--device", args->run.device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
   cmd->add_flag("--quiet", args->quiet, "No progress, no closing line");
   cmd->callback([args] { RunRefineCommand(*args); });
