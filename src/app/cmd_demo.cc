@@ -147,7 +147,8 @@ void Run(const DemoArgs& a) {
   j["joints"] = eval::ToJson(final_result.joints);
   j["refine_passes"] = refined.passes;
   j["forward"] = {{"poses", eval::ToJson(forward.poses)}, {"joints", eval::ToJson(forward.joints)}};
-  j["seconds_per_frame"] = track_s + refine_s;
+  j["seconds_per_frame"] = track_s;  // tracking alone, as before the refinement
+  j["total_seconds_per_frame"] = track_s + refine_s;
   j["track_seconds_per_frame"] = track_s;
   j["refine_seconds_per_frame"] = refine_s;
   j["device"] = run.device;

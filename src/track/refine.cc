@@ -35,21 +35,22 @@ RefinedFrame RefineFrame(engine::Engine& engine, const body::BodyModel& model, c
                          const body::Pose& start, const body::Pose& previous, const TrackOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   RefinedFrame out;
-  out.result = TrackFrame(engine, model, schedule, start, options);
+  TrackOptions search = options;
+  search.sensitivity.reset();  // once, below, at the estimate kept
+  out.result = TrackFrame(engine, model, schedule, start, search);
   // The previous estimate's frame score, as TrackFrame scores its result.
   EngineObjective objective(engine, model, options.score);
   const std::uint64_t all_segments = schedule.RenderedSegments(schedule.rounds.size(), 0);
   const body::Pose kept[] = {body::ClampToLimits(model, previous)};
   out.previous_score = objective.Evaluate(kept, all_segments, 0, &kept[0])[0];
   out.improved = out.result.score < out.previous_score;
+  FrameResult& r = out.result;
   if (!out.improved) {
-    FrameResult& r = out.result;
     r.pose = kept[0];
     r.score = out.previous_score;
-    if (options.sensitivity)
-      r.sensitivity =
-          DofSensitivity(objective, r.pose, r.score, all_segments, 0, schedule.FreeDofs(), *options.sensitivity);
   }
+  if (options.sensitivity)
+    r.sensitivity = DofSensitivity(objective, r.pose, r.score, all_segments, 0, schedule.FreeDofs(), *options.sensitivity);
   out.result.evaluations += objective.evaluations();
   out.result.score_calls += objective.calls();
   out.result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

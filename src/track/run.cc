@@ -239,7 +239,10 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
   if (s.output.sensitivity) {
     const std::string path = (fs::path(out) / "sensitivity.csv").string();
     const std::vector<io::CsvColumn> columns = SensitivityColumns(s.model);
-    if (options.resume && fs::exists(path)) io::PrepareFrameCsvResume(path, columns, resume.last_frame.value_or(-1));
+    if (options.resume && fs::exists(path))
+      io::PrepareFrameCsvResume(path, columns, resume.last_frame.value_or(-1));
+    else if (options.resume && resume.last_frame && options.warn)
+      options.warn(path + ": missing; its rows start at the resumed frame " + std::to_string(*resume.last_frame + 1));
     sensitivity_csv.emplace(path, columns, mode);
   }
   io::SummaryJson json = options.resume && fs::exists(summary_path)
@@ -279,9 +282,10 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
           const auto t0 = Clock::now();
           if (image_out.Wants(frame)) image_out.Write(frame, *current, RenderPose(*engine.engine, s.model, r.pose));
           const double time = frame / in.rate();
+          // sensitivity.csv before pose.csv: a resume trims a row that pose.csv lacks.
+          if (sensitivity_csv) sensitivity_csv->Write(frame, time, r.sensitivity);
           pose_csv.Write(frame, time, r.pose.dof, r.score);
           joints_csv.Write(frame, time, body::JointCentres(s.model, r.pose));
-          if (sensitivity_csv) sensitivity_csv->Write(frame, time, r.sensitivity);
           nlohmann::json extra = FrameExtra(r);
           extra["read_s"] = read_s;
           extra["write_s"] = Seconds(t0);

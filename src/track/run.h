@@ -76,8 +76,9 @@ struct RefineRunOptions {
   std::string device;  // as RunOptions::device
   std::function<void(const std::string&)> warn;         // may be empty
   std::function<void(const RefineProgress&)> progress;  // after every frame of every pass; may be empty
-  // Checked after every frame: true ends the run, dropping the pass in
-  // progress (the files hold the last complete pass). Borrowed; may be null.
+  // Checked before every pass and after every frame but a pass's last: true
+  // ends the run, dropping the pass in progress (the files hold the last
+  // complete pass). Borrowed; may be null.
   const std::atomic<bool>* stop = nullptr;
 };
 
@@ -93,8 +94,9 @@ struct RefineSummary {
 
 // `ellitrack refine`: the temporal refinement (track/refine.h) of a track's
 // results. Reads DIR/pose.csv (the DoF of the session's model; rows of
-// consecutive frames are neighbours, a gap starts a new run of frames) and
-// writes after every pass, replacing them whole (write, then rename):
+// consecutive frames are neighbours, a gap starts a new run of frames),
+// removes an earlier run's refined files, and writes after every pass,
+// replacing them whole (write, then rename; summary.json last):
 //   DIR/refined/pose.csv, joints.csv, sensitivity.csv (output.sensitivity)
 //   DIR/refined/summary.json  settings (source, passes, first_round), device,
 //                             per pass and frame: previous_score, score,

@@ -43,7 +43,13 @@ std::vector<body::Pose> PassStarts(const body::BodyModel& model, const std::vect
 template <typename WriteFn>
 void ReplaceFile(const std::string& path, WriteFn write) {
   const std::string tmp = path + ".tmp";
-  write(tmp);
+  try {
+    write(tmp);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw;
+  }
   std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) throw InputError(path, "", "cannot replace the file: " + ec.message());
@@ -61,7 +67,9 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   if (table.dof_names != body::DofNames(s.model))
     throw InputError(source, "line 1", "its DoF columns do not match the model " + s.model_file);
   const int passes = options.passes >= 0 ? options.passes : s.refine.passes;
-  const Schedule schedule = RefineSchedule(s.schedule, s.refine.first_round);
+  if (passes > 0 && s.schedule.rounds.empty())
+    throw InputError(s.file, "track.round", "the schedule has no rounds to refine with");
+  const Schedule schedule = passes > 0 ? RefineSchedule(s.schedule, s.refine.first_round) : s.schedule;
 
   SessionInputs in(s);
   Warn(options.warn, in.warnings());
@@ -84,8 +92,13 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   engine.engine->SetScene(in.views(), SessionLighting(s, in.cameras()));
   summary.device = engine.engine->name();
 
+  // This run's files replace an earlier run's (none left from it, even if this one stops early).
   const fs::path out = fs::path(dir) / "refined";
   fs::create_directories(out);
+  for (const char* name : {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json"}) {
+    std::error_code ignored;
+    fs::remove(out / name, ignored);
+  }
   TrackOptions track;
   track.score = s.score;
   if (s.output.sensitivity) track.sensitivity = SensitivityOptions{};
@@ -96,16 +109,19 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
                            {"schedule", s.schedule_text}}},
                          {"device", summary.device},
                          {"passes", nlohmann::json::array()}};
-  std::vector<double> scores(poses.size(), 0.0);
-  for (std::size_t i = 0; i < table.rows.size(); ++i) scores[i] = table.rows[i].score;
+  std::vector<double> scores(poses.size(), 0.0);  // of the estimates in `poses`, once a pass has run
   std::vector<std::vector<double>> sensitivity(poses.size());
   for (int pass = 1; pass <= passes; ++pass) {
+    if (options.stop && options.stop->load()) {
+      summary.interrupted = true;
+      break;
+    }
     const std::vector<body::Pose> starts = PassStarts(s.model, frames, poses);
     std::vector<body::Pose> next(poses.size());
     std::vector<double> next_scores(poses.size());
     nlohmann::json per_frame = nlohmann::json::array();
     int improved = 0;
-    FramePrefetcher prefetch(in, in.frame_count());
+    FramePrefetcher prefetch(in, frames.empty() ? 0 : frames.back() + 1);
     for (std::size_t i = 0; i < poses.size(); ++i) {
       engine.engine->SetImages(prefetch.Get(frames[i]));
       const RefinedFrame r = RefineFrame(*engine.engine, s.model, schedule, starts[i], poses[i], track);
@@ -121,7 +137,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
                            {"wall_s", r.result.wall_s}});
       if (options.progress)
         options.progress({pass, passes, static_cast<int>(i) + 1, static_cast<int>(poses.size()), Seconds(start_time)});
-      if (options.stop && options.stop->load()) {
+      if (options.stop && options.stop->load() && i + 1 < poses.size()) {  // a finished pass is still written
         summary.interrupted = true;
         break;
       }
@@ -129,7 +145,8 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
     if (summary.interrupted) break;
     poses = std::move(next);
     scores = std::move(next_scores);
-    // The pass's results, each file replaced whole.
+    // The pass's results, each file replaced whole; summary.json last (it
+    // names the passes the other files hold).
     ReplaceFile((out / "pose.csv").string(), [&](const std::string& path) {
       io::PoseCsvWriter w(path, body::DofNames(s.model));
       for (std::size_t i = 0; i < poses.size(); ++i) w.Write(frames[i], times[i], poses[i].dof, scores[i]);

@@ -80,6 +80,7 @@ void ParseRefine(const Fields& f, Session& s) {
     s.refine.passes = *passes;
   }
   if (s.schedule.rounds.empty()) {  // nothing to search with
+    if (s.refine.passes > 0 && f.Integer("passes")) f.Fail("passes", "the schedule has no rounds to refine with");
     s.refine.passes = 0;
     return;
   }

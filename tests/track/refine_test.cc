@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "engine/cpu_engine.h"
 #include "synthetic_sequence.h"
+#include "track/sensitivity.h"
 
 namespace ellitrack::track {
 namespace {
@@ -69,21 +70,21 @@ TEST_CASE("refine frame: a better start replaces the estimate, a worse search ke
     CHECK(std::abs(r.result.pose.dof[At("root_x")] - truth.dof[At("root_x")]) < 0.01);
     CHECK(r.result.evaluations > 0);
   }
-  SECTION("a search that cannot move keeps the estimate, with its own score and sensitivity") {
-    Schedule frozen = t.schedule;
-    frozen.free.assign(frozen.free.size(), false);  // nothing to search: the start is the result
+  SECTION("a search that ends worse keeps the estimate, with its own score and sensitivity") {
+    Schedule short_budget = t.schedule;
+    short_budget.max_evaluations = 1;  // one batch per stage: far from the truth's score
     t.options.sensitivity = SensitivityOptions{};
-    const RefinedFrame r = RefineFrame(t.cpu, model, frozen, off, truth, t.options);
+    const RefinedFrame r = RefineFrame(t.cpu, model, short_budget, off, truth, t.options);
     CHECK_FALSE(r.improved);
     CHECK(r.result.pose.dof == truth.dof);
     CHECK(r.result.score == r.previous_score);
-    // Sensitivity at the kept pose: every DoF held, so none probed.
-    REQUIRE(r.result.sensitivity.size() == static_cast<std::size_t>(model.DofCount()));
-    for (double v : r.result.sensitivity) CHECK(std::isnan(v));
-  }
-  SECTION("started at the estimate itself, never worse") {
-    const RefinedFrame r = RefineFrame(t.cpu, model, t.schedule, off, off, t.options);
-    CHECK(r.result.score <= r.previous_score);
+    // The sensitivity is the kept pose's, not the discarded search's.
+    EngineObjective objective(t.cpu, model, t.options.score);
+    const std::uint64_t all = short_budget.RenderedSegments(short_budget.rounds.size(), 0);
+    const std::vector<double> expected =
+        DofSensitivity(objective, truth, r.previous_score, all, 0, short_budget.FreeDofs(), SensitivityOptions{});
+    REQUIRE(r.result.sensitivity.size() == expected.size());
+    for (std::size_t d = 0; d < expected.size(); ++d) CHECK(r.result.sensitivity[d] == expected[d]);
   }
 }
 

@@ -120,50 +120,63 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
     plain.output.sensitivity = false;
     plain.output.montage = false;
     const std::string out = dir.File("nosens_out");
-    CHECK(Run(plain, out, "0:1").frames == 1);
+    CHECK(Run(plain, out, "0:2").frames == 2);
     CHECK_FALSE(fs::exists(out + "/sensitivity.csv"));
-    CHECK(io::ReadPoseCsv(out + "/pose.csv").rows[0].dof == poses.rows[0].dof);
+    CHECK(ReadAll(out + "/pose.csv") == ReadAll(full + "/pose.csv"));
   }
   SECTION("refine: every frame searched again, kept only when it scores better, written per pass") {
+    // Three frames: the middle one starts between its neighbours.
+    const std::string three = dir.File("three");
+    CHECK(Run(s, three, "0:3").frames == 3);
+    const io::PoseTable tracked = io::ReadPoseCsv(three + "/pose.csv");
     RefineRunOptions ro;
-    ro.dir = full;
+    ro.dir = three;
     ro.passes = 2;
     std::vector<RefineProgress> seen;
     ro.progress = [&](const RefineProgress& p) { seen.push_back(p); };
     const RefineSummary rs = RunRefine(s, ro);
-    CHECK(rs.frames == 2);
+    CHECK(rs.frames == 3);
     CHECK(rs.passes == 2);
     CHECK(rs.validation_messages.empty());
-    REQUIRE(seen.size() == 4);
+    REQUIRE(seen.size() == 6);
     CHECK(seen.back().pass == 2);
-    CHECK(seen.back().done == 2);
-    const io::PoseTable refined = io::ReadPoseCsv(full + "/refined/pose.csv");
-    REQUIRE(refined.rows.size() == 2);
-    for (std::size_t f = 0; f < 2; ++f) {
-      CHECK(refined.rows[f].frame == poses.rows[f].frame);
-      CHECK(refined.rows[f].score <= poses.rows[f].score + 1e-6 * std::abs(poses.rows[f].score));
+    CHECK(seen.back().done == 3);
+    const io::PoseTable refined = io::ReadPoseCsv(three + "/refined/pose.csv");
+    REQUIRE(refined.rows.size() == 3);
+    for (std::size_t f = 0; f < 3; ++f) {
+      CHECK(refined.rows[f].frame == tracked.rows[f].frame);
+      CHECK(refined.rows[f].score <= tracked.rows[f].score + 1e-6 * std::abs(tracked.rows[f].score));
     }
-    CHECK(io::ReadJointsCsv(full + "/refined/joints.csv").rows.size() == 2);
-    CHECK(io::ReadFrameCsv(full + "/refined/sensitivity.csv").rows.size() == 2);
-    const nlohmann::json rj = nlohmann::json::parse(ReadAll(full + "/refined/summary.json"));
+    CHECK(io::ReadJointsCsv(three + "/refined/joints.csv").rows.size() == 3);
+    CHECK(io::ReadFrameCsv(three + "/refined/sensitivity.csv").rows.size() == 3);
+    const nlohmann::json rj = nlohmann::json::parse(ReadAll(three + "/refined/summary.json"));
     REQUIRE(rj["passes"].size() == 2);
-    CHECK(rj["passes"][1]["frames"].size() == 2);
+    CHECK(rj["passes"][1]["frames"].size() == 3);
     CHECK(rj["passes"][0]["improved"].get<int>() == rs.improved[0]);
-    CHECK_FALSE(fs::exists(full + "/refined/pose.csv.tmp"));
-    // A stop after the first frame drops that pass: the files keep the last complete one.
-    std::atomic<bool> stop{true};
+    CHECK_FALSE(fs::exists(three + "/refined/pose.csv.tmp"));
+
+    // A stop during a pass drops it; a stop during a pass's last frame keeps that pass.
+    std::atomic<bool> stop{false};
     RefineRunOptions stopped = ro;
-    stopped.progress = {};
     stopped.stop = &stop;
-    const std::string before = ReadAll(full + "/refined/pose.csv");
-    const RefineSummary ri = RunRefine(s, stopped);
-    CHECK(ri.interrupted);
-    CHECK(ri.passes == 0);
-    CHECK(ReadAll(full + "/refined/pose.csv") == before);
+    stopped.progress = [&](const RefineProgress& p) { stop = p.done == 1; };
+    const RefineSummary early = RunRefine(s, stopped);
+    CHECK(early.interrupted);
+    CHECK(early.passes == 0);
+    CHECK_FALSE(fs::exists(three + "/refined/pose.csv"));  // the earlier run's files are gone, none written
+    stop = false;
+    stopped.progress = [&](const RefineProgress& p) { stop = p.done == 3; };
+    const RefineSummary late = RunRefine(s, stopped);
+    CHECK(late.interrupted);
+    CHECK(late.passes == 1);
+    CHECK(io::ReadPoseCsv(three + "/refined/pose.csv").rows.size() == 3);
+    CHECK(nlohmann::json::parse(ReadAll(three + "/refined/summary.json"))["passes"].size() == 1);
+
     // No pose.csv to refine: one line naming the file.
     RefineRunOptions none;
     none.dir = dir.File("nothing_here");
-    CHECK_THROWS_WITH(RunRefine(s, none), Catch::Matchers::Contains("nothing_here/pose.csv") && Catch::Matchers::Contains("track the session first"));
+    CHECK_THROWS_WITH(RunRefine(s, none), Catch::Matchers::Contains("nothing_here/pose.csv") &&
+                                              Catch::Matchers::Contains("track the session first"));
   }
   SECTION("a stop request ends the run cleanly after the current frame") {
     std::atomic<bool> stop{false};
