@@ -79,8 +79,7 @@ void ParseRefine(const Fields& f, Session& s) {
     if (*passes < 0) f.Fail("passes", "must be >= 0");
     s.refine.passes = *passes;
   }
-  if (s.schedule.rounds.empty()) {  // nothing to search with
-    if (s.refine.passes > 0 && f.Integer("passes")) f.Fail("passes", "the schedule has no rounds to refine with");
+  if (s.schedule.rounds.empty()) {  // (ParseSchedule refuses an empty round list; kept for safety)
     s.refine.passes = 0;
     return;
   }
