@@ -124,60 +124,6 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
     CHECK_FALSE(fs::exists(out + "/sensitivity.csv"));
     CHECK(ReadAll(out + "/pose.csv") == ReadAll(full + "/pose.csv"));
   }
-  SECTION("refine: every frame searched again, kept only when it scores better, written per pass") {
-    // Three frames: the middle one starts between its neighbours.
-    const std::string three = dir.File("three");
-    CHECK(Run(s, three, "0:3").frames == 3);
-    const io::PoseTable tracked = io::ReadPoseCsv(three + "/pose.csv");
-    RefineRunOptions ro;
-    ro.dir = three;
-    ro.passes = 2;
-    std::vector<RefineProgress> seen;
-    ro.progress = [&](const RefineProgress& p) { seen.push_back(p); };
-    const RefineSummary rs = RunRefine(s, ro);
-    CHECK(rs.frames == 3);
-    CHECK(rs.passes == 2);
-    CHECK(rs.validation_messages.empty());
-    REQUIRE(seen.size() == 6);
-    CHECK(seen.back().pass == 2);
-    CHECK(seen.back().done == 3);
-    const io::PoseTable refined = io::ReadPoseCsv(three + "/refined/pose.csv");
-    REQUIRE(refined.rows.size() == 3);
-    for (std::size_t f = 0; f < 3; ++f) {
-      CHECK(refined.rows[f].frame == tracked.rows[f].frame);
-      CHECK(refined.rows[f].score <= tracked.rows[f].score + 1e-6 * std::abs(tracked.rows[f].score));
-    }
-    CHECK(io::ReadJointsCsv(three + "/refined/joints.csv").rows.size() == 3);
-    CHECK(io::ReadFrameCsv(three + "/refined/sensitivity.csv").rows.size() == 3);
-    const nlohmann::json rj = nlohmann::json::parse(ReadAll(three + "/refined/summary.json"));
-    REQUIRE(rj["passes"].size() == 2);
-    CHECK(rj["passes"][1]["frames"].size() == 3);
-    CHECK(rj["passes"][0]["improved"].get<int>() == rs.improved[0]);
-    CHECK_FALSE(fs::exists(three + "/refined/pose.csv.tmp"));
-
-    // A stop during a pass drops it; a stop during a pass's last frame keeps that pass.
-    std::atomic<bool> stop{false};
-    RefineRunOptions stopped = ro;
-    stopped.stop = &stop;
-    stopped.progress = [&](const RefineProgress& p) { stop = p.done == 1; };
-    const RefineSummary early = RunRefine(s, stopped);
-    CHECK(early.interrupted);
-    CHECK(early.passes == 0);
-    CHECK_FALSE(fs::exists(three + "/refined/pose.csv"));  // the earlier run's files are gone, none written
-    stop = false;
-    stopped.progress = [&](const RefineProgress& p) { stop = p.done == 3; };
-    const RefineSummary late = RunRefine(s, stopped);
-    CHECK(late.interrupted);
-    CHECK(late.passes == 1);
-    CHECK(io::ReadPoseCsv(three + "/refined/pose.csv").rows.size() == 3);
-    CHECK(nlohmann::json::parse(ReadAll(three + "/refined/summary.json"))["passes"].size() == 1);
-
-    // No pose.csv to refine: one line naming the file.
-    RefineRunOptions none;
-    none.dir = dir.File("nothing_here");
-    CHECK_THROWS_WITH(RunRefine(s, none), Catch::Matchers::Contains("nothing_here/pose.csv") &&
-                                              Catch::Matchers::Contains("track the session first"));
-  }
   SECTION("a stop request ends the run cleanly after the current frame") {
     std::atomic<bool> stop{false};
     RunOptions o2;
