@@ -137,7 +137,7 @@ void Run(const DemoArgs& a) {
   const std::vector<std::string> moved = eval::VaryingVariables(truth_table);
   if (moved.empty()) throw InputError(truth, "", "no variable changes over the frames (pick more than one frame)");
   const Result forward = Compare(ro.out_dir, so.out_dir, moved, truth_table);
-  const std::string refined_dir = ro.out_dir + "/refined";
+  const std::string& refined_dir = refined.out_dir;
   const bool have_refined = refined.passes > 0;
   const Result final_result = have_refined ? Compare(refined_dir, so.out_dir, moved, truth_table) : forward;
   const double track_s = run.frames > 0 ? run.wall_s / run.frames : 0.0;

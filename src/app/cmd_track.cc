@@ -127,7 +127,7 @@ void RunRefineCommand(const RefineArgs& a) {
   AttachHooks(run, a.quiet, PrintRefineProgress);
   const track::RefineSummary s = track::RunRefine(session, run);
   PrintValidation(s.validation_messages);
-  const std::string dir = (run.dir.empty() ? session.output.folder : run.dir) + "/refined";
+  const std::string& dir = s.out_dir;
   if (s.interrupted) {
     std::fprintf(stderr, "\nellitrack: interrupted; %s holds %d complete passes\n", dir.c_str(), s.passes);
     throw ExitCode{130};

@@ -29,7 +29,6 @@ using namespace run_support;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
 
 cv::Mat RgbMat(const std::vector<std::uint8_t>& rgb, int width, int height) {
@@ -274,7 +273,7 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
         [&](int frame) {
           const auto t0 = Clock::now();
           current = prefetch.Get(frame);
-          read_s = Seconds(t0);
+          read_s = SecondsSince(t0);
           return current;
         },
         [&](int frame, const FrameResult& r) {
@@ -288,14 +287,14 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
           joints_csv.Write(frame, time, body::JointCentres(s.model, r.pose));
           nlohmann::json extra = FrameExtra(r);
           extra["read_s"] = read_s;
-          extra["write_s"] = Seconds(t0);
+          extra["write_s"] = SecondsSince(t0);
           json.AddFrame({frame, time, r.score, r.evaluations, r.wall_s, extra});
           seq.history.push_back(body::Pose{pose_csv.Rounded(r.pose.dof)});
           if (seq.history.size() > 2) seq.history.erase(seq.history.begin());
         });
     ++summary.frames;
     if (options.progress)
-      options.progress({summary.frames, total, f, Seconds(track_start)});
+      options.progress({summary.frames, total, f, SecondsSince(track_start)});
     if (options.stop && options.stop->load() && f + 1 < range.end) {
       summary.interrupted = true;
       break;
@@ -303,7 +302,7 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
   }
   Warn(options.warn, image_out.Close());
   if (engine.context) summary.validation_messages = engine.context->TakeValidationMessages();
-  summary.wall_s = Seconds(start_time);
+  summary.wall_s = SecondsSince(start_time);
   return summary;
 }
 

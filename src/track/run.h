@@ -83,6 +83,7 @@ struct RefineRunOptions {
 };
 
 struct RefineSummary {
+  std::string out_dir;        // DIR/refined
   int frames = 0;             // rows of pose.csv refined
   int passes = 0;             // passes completed and written
   std::vector<int> improved;  // per completed pass: frames whose estimate changed

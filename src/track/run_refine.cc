@@ -21,7 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
 // Starts of one pass: RefineStarts over each run of consecutive frames.
 std::vector<body::Pose> PassStarts(const body::BodyModel& model, const std::vector<int>& frames,
@@ -87,6 +86,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
     poses.push_back(body::ClampToLimits(s.model, body::Pose{row.dof}));
   }
   RefineSummary summary;
+  summary.out_dir = (fs::path(dir) / "refined").string();
   summary.frames = static_cast<int>(poses.size());
   EngineHolder engine = MakeEngine(options.device);
   engine.engine->SetScene(in.views(), SessionLighting(s, in.cameras()));
@@ -136,7 +136,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
                            {"evaluations", r.result.evaluations},
                            {"wall_s", r.result.wall_s}});
       if (options.progress)
-        options.progress({pass, passes, static_cast<int>(i) + 1, static_cast<int>(poses.size()), Seconds(start_time)});
+        options.progress({pass, passes, static_cast<int>(i) + 1, static_cast<int>(poses.size()), SecondsSince(start_time)});
       if (options.stop && options.stop->load() && i + 1 < poses.size()) {  // a finished pass is still written
         summary.interrupted = true;
         break;
@@ -171,7 +171,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
     ++summary.passes;
   }
   if (engine.context) summary.validation_messages = engine.context->TakeValidationMessages();
-  summary.wall_s = Seconds(start_time);
+  summary.wall_s = SecondsSince(start_time);
   return summary;
 }
 

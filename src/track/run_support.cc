@@ -6,6 +6,10 @@
 
 namespace ellitrack::track::run_support {
 
+double SecondsSince(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
 EngineHolder MakeEngine(const std::string& device) {
   EngineHolder h;
   if (device == "cpu") {

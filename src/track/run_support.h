@@ -4,6 +4,7 @@
 // ellitrack_track.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <future>
 #include <memory>
@@ -77,6 +78,9 @@ std::vector<io::CsvColumn> SensitivityColumns(const body::BodyModel& model);
 
 // ParseFrameRange, its errors naming where the text came from (`file`: `key`).
 io::FrameRange Range(const std::string& text, int frame_count, const std::string& file, const std::string& key);
+
+// Wall seconds since `since` (steady clock).
+double SecondsSince(std::chrono::steady_clock::time_point since);
 
 // Passes each line to `warn` (which may be empty).
 void Warn(const std::function<void(const std::string&)>& warn, const std::vector<std::string>& lines);
