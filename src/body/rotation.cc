@@ -88,6 +88,105 @@ std::array<double, 3> DecomposeJointRotation(const Joint& joint, const glm::dmat
   return q;
 }
 
+double RotationDistance(const glm::dmat3& a, const glm::dmat3& b) {
+  const glm::dmat3 d = glm::transpose(a) * b;
+  const double c = 0.5 * (d[0][0] + d[1][1] + d[2][2] - 1.0);
+  // acos is ill-conditioned near 0 and pi; atan2 of |axis part| and cos is not.
+  const double s = 0.5 * std::sqrt((d[1][2] - d[2][1]) * (d[1][2] - d[2][1]) + (d[2][0] - d[0][2]) * (d[2][0] - d[0][2]) +
+                                   (d[0][1] - d[1][0]) * (d[0][1] - d[1][0]));
+  return std::atan2(s, c);
+}
+
+namespace {
+
+// The angle triple inside `lo`..`hi` (radians) whose rotation is nearest r,
+// by coordinate ascent from `t` (clamped first): with the other two angles
+// fixed, trace(r^T JointRotation) = c0 + c1 cos x + c2 sin x in angle x, so
+// each step is exact (the interval's best point of a sinusoid).
+std::array<double, 3> FitInsideLimits(const Joint& joint, const glm::dmat3& r, std::array<double, 3> t,
+                                      const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+  for (int a = 0; a < 3; ++a) t[a] = std::clamp(t[a], lo[a], hi[a]);
+  for (int sweep = 0; sweep < 50; ++sweep) {
+    double moved = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      // JointRotation = before * R(axis, x) * after.
+      glm::dmat3 before(1.0), after(1.0);
+      for (int m = 0; m < 3; ++m) {
+        const int angle = joint.order[m];
+        const glm::dmat3 e = AxisRotation(joint.axis[angle].Vector(), t[angle]);
+        if (m < k) before = before * e;
+        if (m > k) after = after * e;
+      }
+      const int angle = joint.order[k];
+      const glm::dvec3 u = joint.axis[angle].Vector();
+      const glm::dmat3 c = after * glm::transpose(r) * before;  // trace(c R(u, x)) is the objective
+      const double tr = c[0][0] + c[1][1] + c[2][2];
+      const double utcu = glm::dot(u, c * u);
+      glm::dmat3 ux(0.0);  // [u]x, column-major
+      ux[1][0] = -u.z;
+      ux[2][0] = u.y;
+      ux[0][1] = u.z;
+      ux[2][1] = -u.x;
+      ux[0][2] = -u.y;
+      ux[1][2] = u.x;
+      const glm::dmat3 cu = c * ux;
+      const double c1 = tr - utcu, c2 = cu[0][0] + cu[1][1] + cu[2][2];
+      auto value = [&](double x) { return c1 * std::cos(x) + c2 * std::sin(x); };
+      // The sinusoid's peak within half a turn of the current value (a
+      // local fit never wraps by a turn) if it lies inside the limits, else
+      // the better end of the interval within that half turn.
+      constexpr double kTurn = 2.0 * std::numbers::pi;
+      double peak = std::atan2(c2, c1);
+      peak += kTurn * std::round((t[angle] - peak) / kTurn);
+      const double from = std::max(lo[angle], t[angle] - 0.5 * kTurn), to = std::min(hi[angle], t[angle] + 0.5 * kTurn);
+      const double best = peak >= from && peak <= to ? peak : (value(from) >= value(to) ? from : to);
+      moved = std::max(moved, std::abs(best - t[angle]));
+      t[angle] = best;
+    }
+    if (moved < 1e-12) break;
+  }
+  return t;
+}
+
+}  // namespace
+
+std::array<double, 3> NearestJointAngles(const Joint& joint, const glm::dmat3& r, const std::array<double, 3>& near,
+                                         const std::array<Limits, 3>& limits) {
+  constexpr double kPi = std::numbers::pi;
+  const std::array<double, 3> q = DecomposeJointRotation(joint, r);
+  std::array<double, 3> other = q;
+  for (int a = 0; a < 3; ++a) other[a] = a == joint.order[1] ? kPi - q[a] : q[a] + kPi;
+  std::array<double, 3> lo{}, hi{};
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = Radians(limits[a].min);
+    hi[a] = Radians(limits[a].max);
+  }
+  struct Option {
+    std::array<double, 3> angles;
+    double rotation_error = 0.0;  // radians between r and the triple's rotation
+    double distance = 0.0;        // squared distance to `near`
+  };
+  auto make = [&](std::array<double, 3> t) {
+    Option o;
+    bool inside = true;
+    for (int a = 0; a < 3; ++a) {
+      t[a] += 2.0 * kPi * std::round((near[a] - t[a]) / (2.0 * kPi));
+      inside = inside && t[a] >= lo[a] && t[a] <= hi[a];
+    }
+    if (!inside) {
+      t = FitInsideLimits(joint, r, t, lo, hi);
+      o.rotation_error = RotationDistance(JointRotation(joint, t), r);
+    }
+    for (int a = 0; a < 3; ++a) o.distance += (t[a] - near[a]) * (t[a] - near[a]);
+    o.angles = t;
+    return o;
+  };
+  const Option a = make(q), b = make(other);
+  constexpr double kSame = 1e-9;  // radians: both as near r
+  if (std::abs(a.rotation_error - b.rotation_error) <= kSame) return a.distance <= b.distance ? a.angles : b.angles;
+  return a.rotation_error < b.rotation_error ? a.angles : b.angles;
+}
+
 std::optional<glm::dmat3> BestFitRotation(const std::vector<glm::dvec3>& a, const std::vector<glm::dvec3>& b,
                                           const std::vector<double>& w) {
   cv::Matx33d h = cv::Matx33d::zeros();  // h = sum w b a^T

@@ -33,6 +33,27 @@ const Joint& RootRotationJoint();
 // At gimbal lock the last angle of the sequence is set to 0.
 std::array<double, 3> DecomposeJointRotation(const Joint& joint, const glm::dmat3& r);
 
+// Geodesic distance between two rotations: the angle (radians, [0, pi]) of
+// a^T b.
+double RotationDistance(const glm::dmat3& a, const glm::dmat3& b);
+
+// The angle triple (radians) that represents rotation r for `joint` and is
+// nearest `near` (radians), choosing between r's two Tait-Bryan branches,
+// q = DecomposeJointRotation(joint, r) and q' = (q_first + pi, pi - q_middle,
+// q_last + pi) in the sequence's order, each angle moved by whole turns to
+// the value nearest `near`'s (so the result is never wrapped away from it).
+// `limits` are DEGREES (Joint::limits, or the root's angle limits). A triple
+// inside the limits is preferred; of two, the one nearer `near` (sum of
+// squared differences); where neither lies inside, each is moved into the
+// limits to the triple whose rotation is nearest r (coordinate descent on
+// the rotation distance, from the clamped triple: near a gimbal lock the
+// other two angles take up what a limit cuts off) and the nearer to r is
+// returned. Used to predict and interpolate
+// poses in rotation space (track/prediction.h) without the angle sequence's
+// gimbal lock sending a joint to the other branch.
+std::array<double, 3> NearestJointAngles(const Joint& joint, const glm::dmat3& r, const std::array<double, 3>& near,
+                                         const std::array<Limits, 3>& limits);
+
 // Rotation r minimising sum_i w_i |r * a_i - b_i|^2 (Kabsch/Umeyama, proper
 // rotation, det = +1). a and b are already centred by the caller if wanted.
 // Empty when the points do not determine a rotation (the cross-covariance

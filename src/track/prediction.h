@@ -2,6 +2,19 @@
 // first frame, the previous result for the second, and linear extrapolation
 // from the previous two results after that; always clamped into the limits
 // (angles are never wrapped: an extrapolation past a limit stops at it).
+//
+// With PredictionSpace::kRotations, each joint's rotation is extrapolated as
+// a rotation instead: it turns on by its last change (the relative rotation
+// between the two results, about the segment's own axes) and is written back
+// as the angle triple nearest the last result's (body::NearestJointAngles).
+// Angle sequences have a gimbal lock (the shoulder's at 90 degrees of
+// abduction, where flexion turns the arm about its own axis); extrapolating
+// the three angles one by one there points the arm elsewhere. The root's
+// angles are extrapolated one by one in both modes (Yeadon's somersault, tilt
+// and twist are the angles a flight phase is smooth in; their lock, tilt 90,
+// lies outside sport movements). Measured on the three demo motions the
+// rotation mode was not better overall (docs/track.md), so the default is
+// the paper's angle-by-angle extrapolation.
 #pragma once
 
 #include <span>
@@ -10,9 +23,17 @@
 
 namespace ellitrack::track {
 
+enum class PredictionSpace {
+  kAngles,     // every DoF linearly, angle by angle (the paper; default)
+  kRotations,  // joint rotations as rotations, the rest angle by angle
+};
+
 struct PredictionOptions {
+  PredictionSpace space = PredictionSpace::kAngles;
   // Optional cap on the change from the last result, per DoF (the paper
-  // constrained its starts to within 8 degrees); 0 = no cap.
+  // constrained its starts to within 8 degrees); 0 = no cap. With
+  // kRotations the angle cap applies to each rotation's change (the angle of
+  // the relative rotation), which for one moving angle is the same.
   double max_change_m = 0.0;    // root_x/y/z, metres
   double max_change_deg = 0.0;  // angles, degrees
 };
@@ -22,5 +43,13 @@ struct PredictionOptions {
 // Throws InvalidArgument on a DoF count mismatch.
 body::Pose PredictPose(const body::BodyModel& model, std::span<const body::Pose> history, const body::Pose& initial,
                        const PredictionOptions& options = {});
+
+// The pose halfway between `a` and `b` (metres / degrees): positions
+// averaged; with kAngles every DoF averaged; with kRotations each joint's
+// rotation halfway along the shortest arc between the two, as the angle
+// triple nearest the two triples' mean. Clamped into the limits. Throws
+// InvalidArgument on a DoF count mismatch.
+body::Pose MidwayPose(const body::BodyModel& model, const body::Pose& a, const body::Pose& b,
+                      PredictionSpace space = PredictionSpace::kAngles);
 
 }  // namespace ellitrack::track

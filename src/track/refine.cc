@@ -8,17 +8,14 @@
 
 namespace ellitrack::track {
 
-std::vector<body::Pose> RefineStarts(const body::BodyModel& model, const std::vector<body::Pose>& poses) {
+std::vector<body::Pose> RefineStarts(const body::BodyModel& model, const std::vector<body::Pose>& poses,
+                                     PredictionSpace space) {
   for (const body::Pose& p : poses)
     if (static_cast<int>(p.dof.size()) != model.DofCount())
       throw InvalidArgument("refine: a pose has " + std::to_string(p.dof.size()) + " DoF; the model has " +
                             std::to_string(model.DofCount()));
   std::vector<body::Pose> starts = poses;
-  for (std::size_t i = 1; i + 1 < poses.size(); ++i) {
-    for (std::size_t d = 0; d < starts[i].dof.size(); ++d)
-      starts[i].dof[d] = 0.5 * (poses[i - 1].dof[d] + poses[i + 1].dof[d]);
-    starts[i] = body::ClampToLimits(model, starts[i]);
-  }
+  for (std::size_t i = 1; i + 1 < poses.size(); ++i) starts[i] = MidwayPose(model, poses[i - 1], poses[i + 1], space);
   return starts;
 }
 

@@ -20,6 +20,7 @@
 #include "body/model.h"
 #include "engine/engine.h"
 #include "track/frame_tracker.h"
+#include "track/prediction.h"
 #include "track/schedule.h"
 
 namespace ellitrack::track {
@@ -32,11 +33,12 @@ struct RefineOptions {
 };
 
 // Start of each frame in one pass: frames with both neighbours in the
-// sequence start at the mean of their DoF (clamped into the limits), the
-// first and the last at their own estimate. Angles are never wrapped (the
-// tracker's are continuous in time). Throws InvalidArgument for poses of
-// the wrong size.
-std::vector<body::Pose> RefineStarts(const body::BodyModel& model, const std::vector<body::Pose>& poses);
+// sequence start midway between them (MidwayPose in `space`: by default
+// the mean of their DoF; clamped into the limits), the first and the last at their own
+// estimate. Angles are never wrapped (the tracker's are continuous in
+// time). Throws InvalidArgument for poses of the wrong size.
+std::vector<body::Pose> RefineStarts(const body::BodyModel& model, const std::vector<body::Pose>& poses,
+                                     PredictionSpace space = PredictionSpace::kAngles);
 
 // `schedule` with only the rounds from `first_round` on. Throws
 // InvalidArgument unless 0 <= first_round < rounds.size().

@@ -24,14 +24,14 @@ using Clock = std::chrono::steady_clock;
 
 // Starts of one pass: RefineStarts over each run of consecutive frames.
 std::vector<body::Pose> PassStarts(const body::BodyModel& model, const std::vector<int>& frames,
-                                   const std::vector<body::Pose>& poses) {
+                                   const std::vector<body::Pose>& poses, PredictionSpace space) {
   std::vector<body::Pose> starts;
   std::size_t begin = 0;
   for (std::size_t i = 1; i <= frames.size(); ++i) {
     if (i < frames.size() && frames[i] == frames[i - 1] + 1) continue;
     const std::vector<body::Pose> run(poses.begin() + static_cast<std::ptrdiff_t>(begin),
                                       poses.begin() + static_cast<std::ptrdiff_t>(i));
-    for (body::Pose& p : RefineStarts(model, run)) starts.push_back(std::move(p));
+    for (body::Pose& p : RefineStarts(model, run, space)) starts.push_back(std::move(p));
     begin = i;
   }
   return starts;
@@ -116,7 +116,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
       summary.interrupted = true;
       break;
     }
-    const std::vector<body::Pose> starts = PassStarts(s.model, frames, poses);
+    const std::vector<body::Pose> starts = PassStarts(s.model, frames, poses, s.prediction.space);
     std::vector<body::Pose> next(poses.size());
     std::vector<double> next_scores(poses.size());
     nlohmann::json per_frame = nlohmann::json::array();

@@ -67,7 +67,15 @@ void ParseScore(const Fields& f, Session& s) {
 }
 
 void ParsePrediction(const Fields& f, Session& s) {
-  f.CheckKeys({"max_change_m", "max_change_deg"});
+  f.CheckKeys({"space", "max_change_m", "max_change_deg"});
+  if (const auto space = f.String("space")) {
+    if (*space == "rotations")
+      s.prediction.space = PredictionSpace::kRotations;
+    else if (*space == "angles")
+      s.prediction.space = PredictionSpace::kAngles;
+    else
+      f.Fail("space", "must be \"rotations\" or \"angles\", not \"" + *space + "\"");
+  }
   s.prediction.max_change_m = f.NonNegative("max_change_m", s.prediction.max_change_m);
   s.prediction.max_change_deg = f.NonNegative("max_change_deg", s.prediction.max_change_deg);
 }

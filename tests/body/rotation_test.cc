@@ -72,3 +72,70 @@ TEST_CASE("BestFitRotation recovers a rotation from noisy-free pairs", "[body][r
   CHECK_FALSE(BestFitRotation({a[0]}, {b[0]}, {1}).has_value());
   CHECK_FALSE(BestFitRotation({a[0], 2.0 * a[0]}, {b[0], 2.0 * b[0]}, {1, 1}).has_value());
 }
+
+TEST_CASE("RotationDistance is the angle of the relative rotation", "[body][rotation]") {
+  const glm::dmat3 a = RootRotation(0.4, 0.1, -0.3);
+  CHECK(RotationDistance(a, a) == Approx(0.0).margin(1e-12));
+  for (double t : {1e-6, 0.3, 2.0, 3.14}) {
+    const glm::dmat3 b = a * AxisRotation(glm::normalize(glm::dvec3(1, -2, 0.5)), t);
+    CHECK(RotationDistance(a, b) == Approx(t).epsilon(1e-9));
+    CHECK(RotationDistance(b, a) == Approx(t).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("NearestJointAngles picks the branch nearest the reference, inside the limits", "[body][rotation]") {
+  // A shoulder-like joint: flexion about -y, abduction about +x, rotation
+  // about -z, in that order; abduction is the sequence's middle angle.
+  Joint j;
+  j.axis = {SignedAxis{1, -1}, SignedAxis{0, 1}, SignedAxis{2, -1}};
+  j.order = {0, 1, 2};
+  const std::array<Limits, 3> wide = {Limits{-360, 360}, Limits{-360, 360}, Limits{-360, 360}};
+  const std::array<double, 3> q = {Radians(20), Radians(130), Radians(10)};
+  const glm::dmat3 r = JointRotation(j, q);
+  // The other branch: (f + 180, 180 - a, r + 180), the same rotation.
+  const std::array<double, 3> other = {Radians(200), Radians(50), Radians(190)};
+  REQUIRE(MaxAbsDiff(JointRotation(j, other), r) < 1e-12);
+
+  const std::array<double, 3> near_q = NearestJointAngles(j, r, {Radians(15), Radians(120), Radians(0)}, wide);
+  for (int a = 0; a < 3; ++a) CHECK(near_q[a] == Approx(q[a]).margin(1e-9));
+  const std::array<double, 3> near_other = NearestJointAngles(j, r, {Radians(190), Radians(60), Radians(170)}, wide);
+  for (int a = 0; a < 3; ++a) CHECK(near_other[a] == Approx(other[a]).margin(1e-9));
+  // Whole turns follow the reference: never wrapped away from it.
+  const std::array<Limits, 3> wider = {Limits{-720, 720}, Limits{-720, 720}, Limits{-720, 720}};
+  const std::array<double, 3> turned = NearestJointAngles(j, r, {Radians(380), Radians(120), Radians(-350)}, wider);
+  CHECK(turned[0] == Approx(Radians(380)).margin(1e-9));
+  CHECK(turned[2] == Approx(Radians(-350)).margin(1e-9));
+
+  // The branch nearer the reference lies outside the limits (rotation 190
+  // > 90): the one inside is returned, however far from the reference.
+  const std::array<Limits, 3> shoulder = {Limits{-60, 180}, Limits{-30, 180}, Limits{-90, 90}};
+  const std::array<double, 3> inside = NearestJointAngles(j, r, {Radians(190), Radians(60), Radians(170)}, shoulder);
+  for (int a = 0; a < 3; ++a) CHECK(inside[a] == Approx(q[a]).margin(1e-9));
+  CHECK(MaxAbsDiff(JointRotation(j, inside), r) < 1e-9);
+
+  // Neither branch inside: the triple inside the limits whose rotation is
+  // nearest r, nearer than the clamped branch and a local best (no single
+  // angle's change inside the limits brings it nearer).
+  const std::array<Limits, 3> tight = {Limits{-10, 10}, Limits{-10, 120}, Limits{-5, 5}};
+  const std::array<double, 3> fit = NearestJointAngles(j, r, {0, 0, 0}, tight);
+  const double fit_error = RotationDistance(JointRotation(j, fit), r);
+  const std::array<double, 3> clamped = {Radians(10), Radians(120), Radians(5)};
+  CHECK(fit_error <= RotationDistance(JointRotation(j, clamped), r) + 1e-12);
+  for (int a = 0; a < 3; ++a) {
+    CHECK(fit[a] >= Radians(tight[a].min) - 1e-12);
+    CHECK(fit[a] <= Radians(tight[a].max) + 1e-12);
+    for (double d : {-0.01, 0.01}) {
+      std::array<double, 3> t = fit;
+      t[a] = std::clamp(t[a] + Radians(d), Radians(tight[a].min), Radians(tight[a].max));
+      CHECK(RotationDistance(JointRotation(j, t), r) >= fit_error - 1e-12);
+    }
+  }
+  // Near the lock (abduction 88 degrees) flexion and rotation turn the arm
+  // about nearly the same axis: with flexion cut off at a limit, rotation
+  // takes up the rest, far nearer r than clamping alone.
+  const glm::dmat3 locked = JointRotation(j, {Radians(-75), Radians(88), Radians(-20)});
+  const std::array<double, 3> taken_up = NearestJointAngles(j, locked, {0, Radians(88), 0}, shoulder);
+  CHECK(Degrees(taken_up[0]) == Approx(-60.0));
+  CHECK(Degrees(RotationDistance(JointRotation(j, taken_up), locked)) < 1.0);
+  CHECK(Degrees(RotationDistance(JointRotation(j, {Radians(-60), Radians(88), Radians(-20)}), locked)) > 10.0);
+}

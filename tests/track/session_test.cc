@@ -55,6 +55,7 @@ TEST_CASE("a minimal session gets every default, paths relative to the session f
   CHECK(s.score.weights.norm == 1.0);
   CHECK_FALSE(s.score.weights.background);  // no backgrounds
   CHECK(s.score.uncovered_cost == 0.5);
+  CHECK(s.prediction.space == PredictionSpace::kAngles);
   CHECK(s.prediction.max_change_m == 0.0);
   CHECK(s.prediction.max_change_deg == 0.0);
   CHECK(s.output.folder == "/data/s/ellitrack_out");
@@ -76,7 +77,7 @@ TEST_CASE("every section of a full session is read") {
       "[lighting]\nambient = 0.3\n[[lighting.light]]\nposition = [1, 2, 3]\ndirection = [0, 0, -2]\n"
       "cone_half_angle = 40\npenumbra = 5\nintensity = 0.8\n"
       "[score]\nrgb = 2\nnorm = 0.5\nuncovered_cost = 0.1\n"
-      "[prediction]\nmax_change_m = 0.05\nmax_change_deg = 8\n"
+      "[prediction]\nspace = \"rotations\"\nmax_change_m = 0.05\nmax_change_deg = 8\n"
       "[track]\nmax_evaluations = 99\n"
       "[output]\nfolder = \"/tmp/o\"\nimages = \"0:3\"\nmontage = false\nmontage_scale = 0.25\nsensitivity = false\n");
   CHECK(s.calibration_format == camera::CalibFormat::kQualisys);
@@ -98,6 +99,7 @@ TEST_CASE("every section of a full session is read") {
   CHECK(s.score.weights.background);  // every camera has a background
   CHECK(s.score.uncovered_cost == 0.1);
   CHECK(s.schedule.max_evaluations == 99);
+  CHECK(s.prediction.space == PredictionSpace::kRotations);
   CHECK(s.prediction.max_change_m == 0.05);
   CHECK(s.prediction.max_change_deg == 8);
   CHECK(s.output.folder == "/tmp/o");
@@ -143,6 +145,8 @@ TEST_CASE("session errors are one line naming the file and the key") {
   CHECK_THAT(ParseError(kMinimal + "[output]\nmontage_scale = 2\n"), Contains("output.montage_scale"));
   CHECK_THAT(ParseError(kMinimal + "[prediction]\nmax_change_deg = -1\n"),
              Contains("session.toml: prediction.max_change_deg: must be >= 0"));
+  CHECK_THAT(ParseError(kMinimal + "[prediction]\nspace = \"euler\"\n"),
+             Contains("session.toml: prediction.space: must be \"rotations\" or \"angles\""));
   CHECK_THAT(ParseError("calibration = \"c\"\n[[camera]\n"), Contains("session.toml: line 2"));
   // Too few digitised views (and no pose CSV).
   CHECK_THAT(ParseError("calibration = \"c.toml\"\n[[camera]]\ninput = \"a\"\ndigitised = \"d.csv\"\n"
