@@ -66,14 +66,17 @@ std::string MakeOutDir(const std::string& requested) {
 struct Result {
   eval::PoseComparison poses;
   eval::JointsComparison joints;
+  eval::OrientationComparison orientations;  // the segments whose angles move
   bool met = true;  // every moved variable within the goals
 };
 
-Result Compare(const std::string& dir, const std::string& synth_dir, const std::vector<std::string>& moved,
-               const io::PoseTable& truth) {
+Result Compare(const body::BodyModel& model, const std::string& dir, const std::string& synth_dir,
+               const std::vector<std::string>& moved, const io::PoseTable& truth) {
   Result r;
-  r.poses = eval::ComparePoses(io::ReadPoseCsv(dir + "/pose.csv"), truth, moved, dir + "/pose.csv",
-                               synth_dir + "/truth.csv");
+  const io::PoseTable tracked = io::ReadPoseCsv(dir + "/pose.csv");
+  r.poses = eval::ComparePoses(tracked, truth, moved, dir + "/pose.csv", synth_dir + "/truth.csv");
+  r.orientations = eval::CompareOrientations(model, tracked, truth, eval::VaryingSegments(model, truth),
+                                             dir + "/pose.csv", synth_dir + "/truth.csv");
   r.joints = eval::CompareJointsFiles(dir + "/joints.csv", synth_dir + "/joints.csv");
   for (const eval::VariableError& v : r.poses.variables) {
     const bool mm = v.unit == eval::Unit::kMillimetre;
@@ -136,15 +139,17 @@ void Run(const DemoArgs& a) {
   const io::PoseTable truth_table = io::ReadPoseCsv(truth);
   const std::vector<std::string> moved = eval::VaryingVariables(truth_table);
   if (moved.empty()) throw InputError(truth, "", "no variable changes over the frames (pick more than one frame)");
-  const Result forward = Compare(ro.out_dir, so.out_dir, moved, truth_table);
+  const Result forward = Compare(model, ro.out_dir, so.out_dir, moved, truth_table);
   const std::string& refined_dir = refined.out_dir;
   const bool have_refined = refined.passes > 0;
-  const Result final_result = have_refined ? Compare(refined_dir, so.out_dir, moved, truth_table) : forward;
+  const Result final_result =
+      have_refined ? Compare(model, refined_dir, so.out_dir, moved, truth_table) : forward;
   const double track_s = run.frames > 0 ? run.wall_s / run.frames : 0.0;
   const double refine_s = refined.frames > 0 ? refined.wall_s / refined.frames : 0.0;
   nlohmann::json j;
   j["poses"] = eval::ToJson(final_result.poses);
   j["joints"] = eval::ToJson(final_result.joints);
+  j["orientations"] = eval::ToJson(final_result.orientations);
   j["refine_passes"] = refined.passes;
   j["forward"] = {{"poses", eval::ToJson(forward.poses)}, {"joints", eval::ToJson(forward.joints)}};
   j["seconds_per_frame"] = track_s;  // tracking alone, as before the refinement
@@ -164,6 +169,9 @@ void Run(const DemoArgs& a) {
   if (a.quiet) return;
   std::printf("\n%s%s\n%s\n", have_refined ? "refined result:\n" : "",
               eval::FormatTable(final_result.poses).c_str(), eval::FormatTable(final_result.joints).c_str());
+  std::printf("segments whose angles move, free of the angle sequence (rotation between tracked and true joint "
+              "rotations; direction of the segment's long axis):\n%s",
+              eval::FormatTable(final_result.orientations).c_str());
   if (have_refined)
     std::printf("forward pass alone: all joints RMS %.1f mm, max %.1f mm (refined: %.1f, %.1f)\n",
                 forward.joints.rms_mm, forward.joints.max_mm, final_result.joints.rms_mm,

@@ -1,12 +1,15 @@
 #include "eval/compare.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 #include <utility>
 
+#include "body/rotation.h"
 #include "core/error.h"
 #include "io/frame_csv.h"
 
@@ -264,6 +267,132 @@ std::vector<std::string> VaryingVariables(const io::PoseTable& reference) {
   return out;
 }
 
+namespace {
+
+// The three angle names of segment `seg` (the root: somersault, tilt, twist).
+std::array<std::string, 3> AngleNames(const body::BodyModel& model, int seg) {
+  if (seg == 0) return {body::kRootDofNames[3], body::kRootDofNames[4], body::kRootDofNames[5]};
+  const std::string& joint = model.segments[static_cast<std::size_t>(seg)].joint.name;
+  return {joint + "_" + body::kAngleNames[0], joint + "_" + body::kAngleNames[1], joint + "_" + body::kAngleNames[2]};
+}
+
+std::string JointName(const body::BodyModel& model, int seg) {
+  return seg == 0 ? "root" : model.segments[static_cast<std::size_t>(seg)].joint.name;
+}
+
+// The segment's long axis in its own frame: towards its first child's joint
+// centre, else its tip; nullopt when it has neither (or they coincide with
+// the joint centre).
+std::optional<glm::dvec3> LongAxis(const body::BodyModel& model, const std::vector<std::vector<int>>& children,
+                                   int seg) {
+  const body::Segment& s = model.segments[static_cast<std::size_t>(seg)];
+  glm::dvec3 a(0.0);
+  if (!children[static_cast<std::size_t>(seg)].empty())
+    a = model.segments[static_cast<std::size_t>(children[static_cast<std::size_t>(seg)].front())].joint.offset;
+  else if (s.tip)
+    a = *s.tip;
+  if (glm::length(a) < 1e-9) return std::nullopt;
+  return glm::normalize(a);
+}
+
+// Rotation of segment `seg` in a pose row (parent_from_child; the root's world_from_pelvis).
+glm::dmat3 SegmentRotation(const body::BodyModel& model, int seg, const io::PoseRow& row,
+                           const std::array<int, 3>& columns, const std::string& file) {
+  std::array<double, 3> q{};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const double v = row.dof[static_cast<std::size_t>(columns[a])];
+    if (std::isnan(v)) ThrowNaN(file, row.frame, AngleNames(model, seg)[a]);
+    q[a] = body::Radians(v);
+  }
+  return seg == 0 ? body::RootRotation(q[0], q[1], q[2])
+                  : body::JointRotation(model.segments[static_cast<std::size_t>(seg)].joint, q);
+}
+
+}  // namespace
+
+OrientationComparison CompareOrientations(const body::BodyModel& model, const io::PoseTable& tracked,
+                                          const io::PoseTable& reference, const std::vector<std::string>& segments,
+                                          const std::string& tracked_file, const std::string& reference_file) {
+  // The segments asked for (all with their angles in both tables when none).
+  std::vector<int> chosen;
+  auto has_angles = [&](const io::PoseTable& t, int seg) {
+    for (const std::string& n : AngleNames(model, seg))
+      if (IndexOf(t.dof_names, n) < 0) return false;
+    return true;
+  };
+  if (segments.empty()) {
+    for (int seg = 0; seg < model.SegmentCount(); ++seg)
+      if (has_angles(tracked, seg) && has_angles(reference, seg)) chosen.push_back(seg);
+    if (chosen.empty())
+      throw InputError(tracked_file, "line 1", "no segment's three angles in common with '" + reference_file + "'");
+  } else {
+    std::vector<bool> wanted(static_cast<std::size_t>(model.SegmentCount()), false);
+    for (const std::string& name : segments) {
+      int seg = -1;
+      for (int k = 0; k < model.SegmentCount() && seg < 0; ++k)
+        if (model.segments[static_cast<std::size_t>(k)].name == name || JointName(model, k) == name) seg = k;
+      if (seg < 0) throw InvalidArgument("no segment or joint '" + name + "' in the model");
+      if (wanted[static_cast<std::size_t>(seg)]) throw InvalidArgument("segment '" + name + "' requested twice");
+      wanted[static_cast<std::size_t>(seg)] = true;
+      for (const auto& [table, file] : {std::pair{&reference, &reference_file}, std::pair{&tracked, &tracked_file}})
+        for (const std::string& n : AngleNames(model, seg))
+          if (IndexOf(table->dof_names, n) < 0) throw InputError(*file, "line 1", "no variable '" + n + "'");
+    }
+    for (int seg = 0; seg < model.SegmentCount(); ++seg)
+      if (wanted[static_cast<std::size_t>(seg)]) chosen.push_back(seg);
+  }
+  const FrameMatch match = MatchFrames(tracked.rows, reference.rows, tracked_file, reference_file);
+  OrientationComparison out{tracked_file, reference_file, match.frames, match.tracked_only, match.reference_only, {}};
+  const std::vector<std::vector<int>> children = body::ChildrenOf(model);
+  for (int seg : chosen) {
+    std::array<int, 3> tc{}, rc{};
+    const std::array<std::string, 3> names = AngleNames(model, seg);
+    for (std::size_t a = 0; a < 3; ++a) {
+      tc[a] = IndexOf(tracked.dof_names, names[a]);
+      rc[a] = IndexOf(reference.dof_names, names[a]);
+    }
+    const std::optional<glm::dvec3> axis = LongAxis(model, children, seg);
+    OrientationError e;
+    e.segment = model.segments[static_cast<std::size_t>(seg)].name;
+    e.joint = JointName(model, seg);
+    e.has_direction = axis.has_value();
+    e.rotation_max_frame = e.direction_max_frame = match.frames.front();
+    double rot_sq = 0.0, dir_sq = 0.0;
+    for (std::size_t m = 0; m < match.rows.size(); ++m) {
+      const io::PoseRow& t = tracked.rows[match.rows[m].first];
+      const io::PoseRow& r = reference.rows[match.rows[m].second];
+      const glm::dmat3 rt = SegmentRotation(model, seg, t, tc, tracked_file);
+      const glm::dmat3 rr = SegmentRotation(model, seg, r, rc, reference_file);
+      const double rot = body::Degrees(body::RotationDistance(rt, rr));
+      rot_sq += rot * rot;
+      if (rot > e.rotation_max_deg) e.rotation_max_deg = rot, e.rotation_max_frame = t.frame;
+      if (axis) {
+        const glm::dvec3 dt = rt * *axis, dr = rr * *axis;
+        const double dir = body::Degrees(std::atan2(glm::length(glm::cross(dt, dr)), glm::dot(dt, dr)));
+        dir_sq += dir * dir;
+        if (dir > e.direction_max_deg) e.direction_max_deg = dir, e.direction_max_frame = t.frame;
+      }
+    }
+    const double n = static_cast<double>(match.rows.size());
+    e.rotation_rms_deg = std::sqrt(rot_sq / n);
+    e.direction_rms_deg = std::sqrt(dir_sq / n);
+    out.segments.push_back(e);
+  }
+  return out;
+}
+
+std::vector<std::string> VaryingSegments(const body::BodyModel& model, const io::PoseTable& reference) {
+  const std::vector<std::string> varying = VaryingVariables(reference);
+  std::vector<std::string> out;
+  for (int seg = 0; seg < model.SegmentCount(); ++seg)
+    for (const std::string& n : AngleNames(model, seg))
+      if (std::find(varying.begin(), varying.end(), n) != varying.end()) {
+        out.push_back(model.segments[static_cast<std::size_t>(seg)].name);
+        break;
+      }
+  return out;
+}
+
 TableKind DetectTableKind(const std::string& path) {
   const io::FrameTable table = io::ReadFrameCsv(path);
   if (!table.names.empty() && table.names.back() == "score") return TableKind::kPose;
@@ -323,6 +452,22 @@ std::string FormatTable(const JointsComparison& c) {
   return Header(c.tracked_file, c.reference_file, c.frames, c.tracked_only, c.reference_only) + Layout(rows, 1);
 }
 
+std::string FormatTable(const OrientationComparison& c) {
+  std::vector<std::vector<std::string>> rows = {{"segment", "joint", "rotation RMS", "rotation max", "at frame",
+                                                 "long axis RMS", "long axis max", "at frame"}};
+  for (const OrientationError& e : c.segments) {
+    std::vector<std::string> row = {e.segment, e.joint, FormatNumber(e.rotation_rms_deg, 2) + " deg",
+                                    FormatNumber(e.rotation_max_deg, 2) + " deg", std::to_string(e.rotation_max_frame)};
+    if (e.has_direction)
+      row.insert(row.end(), {FormatNumber(e.direction_rms_deg, 2) + " deg", FormatNumber(e.direction_max_deg, 2) + " deg",
+                             std::to_string(e.direction_max_frame)});
+    else
+      row.insert(row.end(), {"-", "-", "-"});
+    rows.push_back(std::move(row));
+  }
+  return Header(c.tracked_file, c.reference_file, c.frames, c.tracked_only, c.reference_only) + Layout(rows, 2);
+}
+
 nlohmann::json ToJson(const PoseComparison& c) {
   nlohmann::json vars = nlohmann::json::array();
   for (const VariableError& e : c.variables)
@@ -355,6 +500,28 @@ nlohmann::json ToJson(const JointsComparison& c) {
           {"tracked_only", c.tracked_only}, {"reference_only", c.reference_only},
           {"joints", joints},         {"rms_mm", c.rms_mm},
           {"max_mm", c.max_mm}};
+}
+
+nlohmann::json ToJson(const OrientationComparison& c) {
+  nlohmann::json segments = nlohmann::json::array();
+  for (const OrientationError& e : c.segments) {
+    nlohmann::json j = {{"segment", e.segment},
+                        {"joint", e.joint},
+                        {"rotation_rms_deg", e.rotation_rms_deg},
+                        {"rotation_max_deg", e.rotation_max_deg},
+                        {"rotation_max_frame", e.rotation_max_frame}};
+    if (e.has_direction) {
+      j["direction_rms_deg"] = e.direction_rms_deg;
+      j["direction_max_deg"] = e.direction_max_deg;
+      j["direction_max_frame"] = e.direction_max_frame;
+    }
+    segments.push_back(std::move(j));
+  }
+  return {{"format", kFormat},        {"version", kVersion},
+          {"kind", "orientations"},   {"tracked", c.tracked_file},
+          {"reference", c.reference_file}, {"frames", c.frames},
+          {"tracked_only", c.tracked_only}, {"reference_only", c.reference_only},
+          {"segments", segments}};
 }
 
 }  // namespace ellitrack::eval

@@ -21,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "body/model.h"
 #include "io/result_csv.h"
 
 namespace ellitrack::eval {
@@ -90,6 +91,49 @@ JointsComparison CompareJoints(const io::JointsTable& tracked, const io::JointsT
                                const std::string& tracked_file = "tracked",
                                const std::string& reference_file = "reference");
 
+// Segment orientations compared without an angle sequence (free of gimbal
+// lock and of the sequence's two representations of one orientation):
+// per segment, the angle of the rotation between the tracked and the
+// reference joint rotation (parent_from_child; the pelvis: world_from_pelvis,
+// from the root angles), and the angle between the segment's long axis in
+// the parent frame, tracked against reference (the axis from the segment's
+// joint centre to its first child's, else to its tip). An arm whose angles
+// are off by 90 degrees because it was tracked on the other representation
+// of its direction (flexion + 180, 180 - abduction) shows a small direction
+// error and a rotation error that is the error about the arm's own axis.
+struct OrientationError {
+  std::string segment;                // e.g. "r_upper_arm"; the root: "pelvis"
+  std::string joint;                  // e.g. "r_shoulder"; the root: "root"
+  double rotation_rms_deg = 0.0;      // sqrt(mean angle²) of the relative rotation
+  double rotation_max_deg = 0.0;
+  int rotation_max_frame = 0;
+  bool has_direction = false;         // false: no child and no tip
+  double direction_rms_deg = 0.0;     // long-axis direction, same statistics
+  double direction_max_deg = 0.0;
+  int direction_max_frame = 0;
+};
+
+struct OrientationComparison {
+  std::string tracked_file, reference_file;
+  std::vector<int> frames;
+  int tracked_only = 0;
+  int reference_only = 0;
+  std::vector<OrientationError> segments;  // in model order
+};
+
+// `segments` empty: every segment of `model` whose three angles both tables
+// have (error if none); else these segments (segment or joint names, e.g.
+// "r_upper_arm" or "r_shoulder"; "pelvis" or "root" for the root), in model
+// order, each needing its three angles in both tables (error naming the
+// file). Angles in the tables are degrees; errors are degrees.
+OrientationComparison CompareOrientations(const body::BodyModel& model, const io::PoseTable& tracked,
+                                          const io::PoseTable& reference,
+                                          const std::vector<std::string>& segments = {},
+                                          const std::string& tracked_file = "tracked",
+                                          const std::string& reference_file = "reference");
+// The segments (names) with an angle among VaryingVariables(reference).
+std::vector<std::string> VaryingSegments(const body::BodyModel& model, const io::PoseTable& reference);
+
 // The DoF of `reference` whose range is not zero, in its order (the
 // variables a synthetic movement moves: the paper's ten for
 // assets/motions/half_twisting_somersault.csv).
@@ -112,6 +156,7 @@ JointsComparison CompareJointsFiles(const std::string& tracked, const std::strin
 // and frames; '\n' line ends.
 std::string FormatTable(const PoseComparison& comparison);
 std::string FormatTable(const JointsComparison& comparison);
+std::string FormatTable(const OrientationComparison& comparison);
 
 // The same figures as JSON:
 //   {"format": "ellitrack-compare", "version": 1, "kind": "pose",
@@ -120,7 +165,12 @@ std::string FormatTable(const JointsComparison& comparison);
 //    "max_error", "rms_error", "mean_error", "max_error_frame"}, ...]}
 //   kind "joints": "joints": [{"name", "rms_mm", "max_mm", "mean_mm",
 //    "max_frame"}, ...], "rms_mm", "max_mm".
+//   kind "orientations": "segments": [{"segment", "joint", "rotation_rms_deg",
+//    "rotation_max_deg", "rotation_max_frame", and where the segment has a
+//    long axis "direction_rms_deg", "direction_max_deg",
+//    "direction_max_frame"}, ...].
 nlohmann::json ToJson(const PoseComparison& comparison);
 nlohmann::json ToJson(const JointsComparison& comparison);
+nlohmann::json ToJson(const OrientationComparison& comparison);
 
 }  // namespace ellitrack::eval

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 
 #include "core/error.h"
 #include "track/moves.h"
@@ -90,19 +91,78 @@ body::Pose HedgeStart(Objective& objective, const body::BodyModel& model, const 
 
 // Stage::scan for one segment: JointGrid in one batch (the start included),
 // when the joint's flexion and abduction are both among the problem's DoF.
+// Then, with Stage::scan_rotation and the joint's three angles free, the
+// best point's RotationScan in a second batch.
 body::Pose ScanJoint(Objective& objective, const body::BodyModel& model, const SearchProblem& problem,
-                     const body::Pose& start, int segment, double step_deg, double half_range_deg, long& evaluations,
-                     long& calls) {
+                     const body::Pose& start, int segment, const Stage& stage, long& evaluations, long& calls) {
   const int first = body::JointDofIndex(segment);
-  for (int d : {first, first + 1})
-    if (std::find(problem.dofs.begin(), problem.dofs.end(), d) == problem.dofs.end()) return start;
-  std::vector<body::Pose> cands = {start};
-  for (body::Pose& p : JointGrid(model, start, segment, step_deg, half_range_deg))
-    if (p.dof != start.dof) cands.push_back(std::move(p));
-  const std::vector<double> scores = objective.Evaluate(cands, problem.segments, problem.level, &start);
-  evaluations += static_cast<long>(cands.size());
-  ++calls;
-  return cands[static_cast<std::size_t>(std::min_element(scores.begin(), scores.end()) - scores.begin())];
+  auto is_free = [&](int d) { return std::find(problem.dofs.begin(), problem.dofs.end(), d) != problem.dofs.end(); };
+  if (!is_free(first) || !is_free(first + 1)) return start;
+  // One batch: the start (the reference) and `moves`; the best of them.
+  auto best_of = [&](const body::Pose& centre, std::vector<body::Pose> moves) {
+    std::vector<body::Pose> cands = {centre};
+    for (body::Pose& p : moves)
+      if (p.dof != centre.dof) cands.push_back(std::move(p));
+    if (cands.size() == 1) return centre;
+    const std::vector<double> scores = objective.Evaluate(cands, problem.segments, problem.level, &centre);
+    evaluations += static_cast<long>(cands.size());
+    ++calls;
+    return cands[static_cast<std::size_t>(std::min_element(scores.begin(), scores.end()) - scores.begin())];
+  };
+  const body::Pose best =
+      best_of(start, JointGrid(model, start, segment, stage.scan_step_deg, stage.scan_range_deg));
+  if (!stage.scan_rotation || !is_free(first + 2)) return best;
+  return best_of(best, RotationScan(model, best, segment, stage.scan_step_deg));
+}
+
+// Schedule::branch_check: returns the pose kept and lowers `score` (the
+// frame score of `pose`) when a limb's other side wins.
+body::Pose BranchCheck(Objective& objective, const body::BodyModel& model, const Schedule& schedule,
+                       const body::Pose& pose, double& score, std::uint64_t all_segments) {
+  const std::vector<std::vector<int>> children = body::ChildrenOf(model);
+  const double step_scale = schedule.rounds.empty() ? 1.0 : schedule.rounds.back().step_scale;
+  // The start step of DoF d: that of the first stage optimising it (none: not searched).
+  auto stage_step = [&](int d) -> std::optional<double> {
+    for (const Stage& st : schedule.stages)
+      if (std::find(st.dofs.begin(), st.dofs.end(), d) != st.dofs.end()) return st.step_deg * step_scale;
+    return std::nullopt;
+  };
+  body::Pose kept = pose;
+  for (int seg = 1; seg < model.SegmentCount(); ++seg) {
+    const int first = body::JointDofIndex(seg);
+    bool searched = true;  // the joint's three angles free and optimised by some stage
+    for (int d = first; d < first + 3; ++d)
+      searched = searched && schedule.free[static_cast<std::size_t>(d)] && stage_step(d).has_value();
+    if (!searched) continue;
+    std::vector<body::Pose> cands = RotationScan(model, kept, seg, 10.0);
+    if (cands.empty()) continue;
+    const std::vector<double> scores = objective.Evaluate(cands, all_segments, 0, &kept);
+    const body::Pose other =
+        cands[static_cast<std::size_t>(std::min_element(scores.begin(), scores.end()) - scores.begin())];
+    // The limb: this joint and every descendant's, free and searched by some stage.
+    SearchProblem limb;
+    limb.segments = all_segments;
+    limb.level = 0;
+    limb.max_evaluations = schedule.max_evaluations;
+    std::vector<int> todo = {seg};
+    while (!todo.empty()) {
+      const int s = todo.back();
+      todo.pop_back();
+      for (int d = body::JointDofIndex(s); d < body::JointDofIndex(s) + 3; ++d) {
+        const std::optional<double> step = stage_step(d);
+        if (!schedule.free[static_cast<std::size_t>(d)] || !step) continue;
+        limb.dofs.push_back(d);
+        limb.steps.push_back(*step);
+      }
+      for (int c : children[static_cast<std::size_t>(s)]) todo.push_back(c);
+    }
+    const SearchResult sr = SingleVariableSearch(objective, limb, other, SingleOptions{});
+    if (sr.score < score) {
+      kept = sr.pose;
+      score = sr.score;
+    }
+  }
+  return kept;
 }
 
 }  // namespace
@@ -143,8 +203,7 @@ FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, con
                                  extra_calls);
       if (r == 0)
         for (int seg : stage.scan)
-          result.pose = ScanJoint(objective, model, problem, result.pose, seg, stage.scan_step_deg,
-                                  stage.scan_range_deg, extra_evaluations, extra_calls);
+          result.pose = ScanJoint(objective, model, problem, result.pose, seg, stage, extra_evaluations, extra_calls);
       const SearchResult sr =
           round.method == Method::kPattern
               ? PatternSearch(objective, problem, result.pose, PatternOptions{stage.pairs, round.min_step_scale, round.shrink})
@@ -157,6 +216,15 @@ FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, con
     const double score = frame_score(result.pose);
     if (score < best_score) best_score = score;
     else result.pose = round_start;
+  }
+  if (schedule.branch_check) {
+    const auto ts = std::chrono::steady_clock::now();
+    const long evaluations = objective.evaluations(), calls = objective.calls();
+    result.pose = BranchCheck(objective, model, schedule, result.pose, best_score, all_segments);
+    if (objective.evaluations() > evaluations)  // a joint had another side to try
+      result.stages.push_back(StageTiming{"branch_check", static_cast<int>(schedule.rounds.size()), 0,
+                                          objective.evaluations() - evaluations, objective.calls() - calls,
+                                          best_score, Seconds(ts)});
   }
   result.score = best_score;
   if (options.sensitivity) {

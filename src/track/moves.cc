@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include <glm/glm.hpp>
 
@@ -113,6 +114,35 @@ std::vector<body::Pose> JointGrid(const body::BodyModel& model, const body::Pose
       p.dof[first + 1] = y;
       out.push_back(std::move(p));
     }
+  return out;
+}
+
+std::vector<body::Pose> RotationScan(const body::BodyModel& model, const body::Pose& pose, int segment,
+                                     double step_deg) {
+  std::vector<body::Pose> out;
+  if (segment <= 0 || segment >= model.SegmentCount() || !(step_deg > 0)) return out;
+  const body::Joint& joint = model.segments[static_cast<std::size_t>(segment)].joint;
+  const std::size_t first = static_cast<std::size_t>(body::JointDofIndex(segment));
+  const std::size_t a0 = first + static_cast<std::size_t>(joint.order[0]);
+  const std::size_t a1 = first + static_cast<std::size_t>(joint.order[1]);
+  const std::size_t a2 = first + static_cast<std::size_t>(joint.order[2]);
+  const std::vector<body::Limits> limits = body::DofLimits(model);
+  // The other representation's first angle: +-180, or further whole turns, inside the limits.
+  std::optional<double> other_first;
+  for (double x : {pose.dof[a0] + 180.0, pose.dof[a0] - 180.0, pose.dof[a0] + 540.0, pose.dof[a0] - 540.0})
+    if (!other_first && limits[a0].Contains(x)) other_first = x;
+  const double other_middle = 180.0 - pose.dof[a1];
+  if (!other_first || !limits[a1].Contains(other_middle)) return out;
+  const body::Limits& lr = limits[a2];
+  const int k_lo = static_cast<int>(std::ceil((lr.min - pose.dof[a2]) / step_deg - 1e-9));
+  const int k_hi = static_cast<int>(std::floor((lr.max - pose.dof[a2]) / step_deg + 1e-9));
+  for (int k = k_lo; k <= k_hi; ++k) {
+    body::Pose p = pose;
+    p.dof[a0] = *other_first;
+    p.dof[a1] = other_middle;
+    p.dof[a2] = lr.Clamp(pose.dof[a2] + k * step_deg);  // the 1e-9 slack above
+    out.push_back(std::move(p));
+  }
   return out;
 }
 

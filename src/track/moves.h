@@ -50,4 +50,21 @@ class IsolatedMoves {
 std::vector<body::Pose> JointGrid(const body::BodyModel& model, const body::Pose& pose, int segment, double step_deg,
                                   double half_range_deg);
 
+// The joint scan's second batch (Stage::scan_rotation): the other
+// representation of the long-axis direction of `segment`'s joint, its first
+// two angles (first + 180, 180 - middle) moved by whole turns into the
+// limits, with the last angle of the sequence (the template's rotation
+// about the segment's long axis) at every value `step_deg` apart from the
+// current one across its limits. Both representations point the segment the
+// same way: an arm overhead is flexion 170 or abduction 170, an arm
+// sideways and up flexion 0 / abduction 130 or flexion 180 / abduction 50,
+// told apart only by the rotation about the arm's own axis, which the
+// images determine weakly and a search on the wrong side does not cross
+// (the exact equivalent needs rotation + 180, outside the +-90 limits).
+// Every other DoF as in `pose`. Empty where the other representation lies
+// outside the limits (elbows, knees, hips, ... of the template: only the
+// shoulders have one), for the root or step <= 0.
+std::vector<body::Pose> RotationScan(const body::BodyModel& model, const body::Pose& pose, int segment,
+                                     double step_deg);
+
 }  // namespace ellitrack::track

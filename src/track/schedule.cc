@@ -60,7 +60,8 @@ Round ParseRound(const Fields& f, const Round& fallback) {
 
 // Stage with its DoF not yet filtered by `free`.
 Stage ParseStage(const Fields& f, const body::BodyModel& model) {
-  f.CheckKeys({"name", "dofs", "segments", "step_m", "step_deg", "pairs", "isolated", "scan", "scan_step_deg", "scan_range_deg"});
+  f.CheckKeys({"name", "dofs", "segments", "step_m", "step_deg", "pairs", "isolated", "scan", "scan_rotation", "scan_step_deg",
+               "scan_range_deg"});
   Stage s;
   s.name = f.String("name").value_or("");
   const auto dofs = f.Strings("dofs");  // may be empty: a stage that only adds segments
@@ -82,6 +83,7 @@ Stage ParseStage(const Fields& f, const body::BodyModel& model) {
     if (seg <= 0) f.Fail("scan[" + std::to_string(i) + "]", "unknown segment (or the root) '" + scan[i] + "'");
     s.scan.push_back(seg);
   }
+  s.scan_rotation = f.Bool("scan_rotation").value_or(s.scan_rotation);
   s.scan_step_deg = f.Positive("scan_step_deg", s.scan_step_deg);
   if (s.scan_step_deg < 0.5) f.Fail("scan_step_deg", "must be >= 0.5 (the grid is one batch)");
   s.scan_range_deg = f.NonNegative("scan_range_deg", s.scan_range_deg);
@@ -164,7 +166,7 @@ Schedule DefaultSchedule(const body::BodyModel& model) {
 Schedule ParseSchedule(const toml::table& table, const body::BodyModel& model, const std::string& file,
                        const std::string& prefix) {
   const Fields top(table, file, prefix);
-  top.CheckKeys({"fixed", "max_evaluations", "round", "stage"});
+  top.CheckKeys({"fixed", "max_evaluations", "branch_check", "round", "stage"});
   Schedule sched = DefaultSchedule(model);
   if (const auto fixed = top.Strings("fixed"))
     for (int d : ResolveList(model, top, "fixed", *fixed)) sched.free[static_cast<std::size_t>(d)] = false;
@@ -172,6 +174,7 @@ Schedule ParseSchedule(const toml::table& table, const body::BodyModel& model, c
     if (!(*me >= 1)) top.Fail("max_evaluations", "must be >= 1");
     sched.max_evaluations = static_cast<long>(*me);
   }
+  sched.branch_check = top.Bool("branch_check").value_or(sched.branch_check);
   if (const toml::array* rounds = top.Tables("round")) {
     sched.rounds.clear();
     const Round fallback = DefaultSchedule(model).rounds.front();
@@ -199,6 +202,7 @@ std::string FormatSchedule(const Schedule& schedule, const body::BodyModel& mode
     if (!schedule.free[d]) fixed.push_back(dof_names[d]);
   out.insert("fixed", fixed);
   out.insert("max_evaluations", static_cast<std::int64_t>(schedule.max_evaluations));
+  out.insert("branch_check", schedule.branch_check);
   toml::array rounds;
   for (const Round& r : schedule.rounds) {
     rounds.push_back(toml::table{{"level", r.level},
@@ -224,6 +228,7 @@ std::string FormatSchedule(const Schedule& schedule, const body::BodyModel& mode
                                  {"pairs", st.pairs},
                                  {"isolated", st.isolated},
                                  {"scan", scan},
+                                 {"scan_rotation", st.scan_rotation},
                                  {"scan_step_deg", st.scan_step_deg},
                                  {"scan_range_deg", st.scan_range_deg}});
   }

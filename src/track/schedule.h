@@ -19,6 +19,7 @@
 //   fixed = ["l_wrist_rotation", "r_ankle"]  # DoF held at the start pose;
 //                                            # a joint name means its 3 DoF
 //   max_evaluations = 20000                  # per stage per round
+//   branch_check = true   # after the rounds, each limb tried on the other side of its angle sequence (below)
 //   [[round]]
 //   level = 2             # pyramid level 0 (full), 1 (1/2), 2 (1/4)
 //   step_scale = 1.0      # multiplies every stage's steps
@@ -79,6 +80,12 @@ struct Stage {
   // joint-centre errors (README). Joints whose flexion or abduction is not among
   // the stage's free DoF are not scanned.
   std::vector<int> scan;
+  // After each scan's grid, a second batch at the grid's best direction:
+  // the angle sequence's other representation of it with the joint's
+  // rotation about the segment's long axis over its limits, scan_step_deg
+  // apart (track/moves.h RotationScan; only the shoulders have one inside
+  // their limits); only when the joint's three angles are free.
+  bool scan_rotation = false;
   double scan_step_deg = 10.0;   // degrees (>= 0.5: the grid is one batch)
   double scan_range_deg = 180.0;  // degrees (>= 0); 180 covers every joint's limits
 };
@@ -99,6 +106,15 @@ struct Schedule {
   std::vector<Round> rounds;
   std::vector<bool> free;             // per DoF; false = held at the start pose
   long max_evaluations = 20000;       // candidate evaluations per stage per round (> 0)
+  // After the rounds, at full resolution, each joint whose angle sequence
+  // has another representation of its segment's direction inside the limits
+  // (track/moves.h RotationScan: the template's shoulders) is tried there:
+  // the best of RotationScan, then a single-variable search of that limb's
+  // joints (the joint's and its descendants'), kept only when the frame's
+  // score falls. The two sides differ only in the rotation about the limb's
+  // own axis and in the forearm, so a search that settled on the wrong one
+  // does not cross over by itself.
+  bool branch_check = false;
 
   // Bitmask (bit = segment id) of the segments stage `k` renders in round
   // `round` (see Round::whole_body); round >= rounds.size(): all of them.

@@ -84,6 +84,35 @@ TEST_CASE("ellitrack compare compares joints.csv files") {
   CHECK_THAT(text.out, Contains("l_hip") && Contains("5.0 mm"));
 }
 
+TEST_CASE("ellitrack compare --orientations: per segment, free of the angle sequence") {
+  test_support::TempDir dir;
+  const std::vector<std::string> names = {"r_shoulder_flexion", "r_shoulder_abduction", "r_shoulder_rotation"};
+  io::PoseCsvWriter ref(dir.File("ref.csv"), names);
+  ref.Write(0, 0.0, {0.0, 130.0, 0.0}, 0.0);
+  ref.Write(1, 0.1, {0.0, 120.0, 0.0}, 0.0);
+  io::PoseCsvWriter trk(dir.File("pose.csv"), names);
+  trk.Write(0, 0.0, {180.0, 50.0, 180.0}, 0.0);  // the same orientation
+  trk.Write(1, 0.1, {0.0, 125.0, 0.0}, 0.0);     // 5 degrees off
+  const Result r = Run(dir, "compare " + dir.File("pose.csv") + " " + dir.File("ref.csv") + " --orientations --varying --json");
+  INFO("stderr: " << r.err);
+  REQUIRE(r.code == 0);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  CHECK(j["kind"] == "orientations");
+  REQUIRE(j["segments"].size() == 1);
+  CHECK(j["segments"][0]["segment"] == "r_upper_arm");
+  CHECK(j["segments"][0]["rotation_max_deg"].get<double>() == Approx(5.0));
+  CHECK(j["segments"][0]["rotation_max_frame"].get<int>() == 1);
+  CHECK(j["segments"][0]["direction_max_deg"].get<double>() == Approx(5.0));
+  const Result text = Run(dir, "compare " + dir.File("pose.csv") + " " + dir.File("ref.csv") + " --orientations");
+  CHECK_THAT(text.out, Contains("r_shoulder") && Contains("5.00 deg"));
+  io::JointsCsvWriter(dir.File("joints.csv"), {"l_hip"}).Write(0, 0.0, {glm::dvec3(0.0)});
+  RequireOneLineError(Run(dir, "compare " + dir.File("joints.csv") + " " + dir.File("ref.csv") + " --orientations"),
+                      "joints.csv: line 1: --orientations compares pose tables");
+  RequireOneLineError(Run(dir, "compare " + dir.File("pose.csv") + " " + dir.File("ref.csv") +
+                                   " --orientations --model " + dir.File("nope.toml")),
+                      "nope.toml");
+}
+
 TEST_CASE("ellitrack compare fails with one line and exit code 1") {
   test_support::TempDir dir;
   WriteTables(dir);

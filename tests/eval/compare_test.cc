@@ -9,6 +9,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "body/model_io.h"
 #include "common/temp_dir.h"
 #include "core/error.h"
 
@@ -189,6 +190,75 @@ TEST_CASE("The file front ends detect the table kind and refuse a mix") {
                     Contains("nope.csv") && Contains("cannot open file"));
   std::ofstream(dir.File("bad.csv")) << "frame,time,a,b\n0,0,1,2\n";
   CHECK_THROWS_WITH(DetectTableKind(dir.File("bad.csv")), Contains("bad.csv: line 1"));
+}
+
+const body::BodyModel& Adult() {
+  static const body::BodyModel model =
+      body::LoadModel(std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
+  return model;
+}
+
+const OrientationError& Seg(const OrientationComparison& c, const std::string& name) {
+  for (const auto& e : c.segments)
+    if (e.segment == name) return e;
+  FAIL("no segment " << name);
+  throw;
+}
+
+TEST_CASE("CompareOrientations: the other representation of an arm's direction is no direction error") {
+  const std::vector<std::string> names = {"root_somersault", "root_tilt", "root_twist", "r_shoulder_flexion",
+                                          "r_shoulder_abduction", "r_shoulder_rotation"};
+  // Frame 0: the exact other representation of (0, 130, 0): (180, 50, 180).
+  // Frame 1: the same direction with the rotation 90 off (the tracker's case,
+  // its limits +-90); the root's somersault 10 degrees off.
+  const io::PoseTable ref = Table(names, {{0, {30, 0, 0, 0, 130, 0}}, {1, {30, 0, 0, 0, 130, 0}}});
+  const io::PoseTable trk = Table(names, {{0, {30, 0, 0, 180, 50, 180}}, {1, {40, 0, 0, 180, 50, 90}}});
+  const PoseComparison angles = ComparePoses(trk, ref);
+  CHECK(Var(angles, "r_shoulder_abduction").max_error == Approx(80.0));
+  const OrientationComparison c = CompareOrientations(Adult(), trk, ref, {}, "t.csv", "r.csv");
+  REQUIRE(c.segments.size() == 2);  // the segments whose three angles both tables have
+  const OrientationError& arm = Seg(c, "r_upper_arm");
+  CHECK(arm.joint == "r_shoulder");
+  CHECK(arm.has_direction);
+  CHECK(arm.direction_max_deg == Approx(0.0).margin(1e-6));
+  CHECK(arm.rotation_max_deg == Approx(90.0));  // frame 1: about the arm's own axis only
+  CHECK(arm.rotation_max_frame == 1);
+  CHECK(arm.rotation_rms_deg == Approx(std::sqrt(90.0 * 90.0 / 2)).epsilon(1e-6));
+  const OrientationError& pelvis = Seg(c, "pelvis");
+  CHECK(pelvis.joint == "root");
+  CHECK(pelvis.rotation_max_deg == Approx(10.0));
+  CHECK(pelvis.direction_max_deg == Approx(10.0));  // the somersault tips the pelvis's long axis
+  CHECK(pelvis.direction_max_frame == 1);
+
+  // Selection by segment or joint name, in model order; --varying's segments.
+  const OrientationComparison one = CompareOrientations(Adult(), trk, ref, {"r_shoulder", "root"});
+  REQUIRE(one.segments.size() == 2);
+  CHECK(one.segments[0].segment == "pelvis");
+  CHECK(VaryingSegments(Adult(), ref).empty());
+  const io::PoseTable moving = Table(names, {{0, {30, 0, 0, 0, 130, 0}}, {1, {30, 0, 0, 0, 120, 0}}});
+  CHECK(VaryingSegments(Adult(), moving) == std::vector<std::string>{"r_upper_arm"});
+
+  // Text and JSON carry the figures.
+  CHECK_THAT(FormatTable(c), Contains("r_upper_arm") && Contains("90.00 deg"));
+  const nlohmann::json j = ToJson(c);
+  CHECK(j["kind"] == "orientations");
+  CHECK(j["segments"][1]["rotation_max_deg"].get<double>() == Approx(90.0));
+  CHECK(j["segments"][1]["direction_max_deg"].get<double>() == Approx(0.0).margin(1e-6));
+}
+
+TEST_CASE("CompareOrientations errors: unknown segment, missing angle, NaN, nothing in common") {
+  const std::vector<std::string> names = {"r_shoulder_flexion", "r_shoulder_abduction", "r_shoulder_rotation"};
+  const io::PoseTable ref = Table(names, {{0, {0, 10, 0}}});
+  CHECK_THROWS_WITH(CompareOrientations(Adult(), ref, ref, {"r_wing"}), Contains("no segment or joint 'r_wing'"));
+  const io::PoseTable two = Table({"r_shoulder_flexion", "r_shoulder_abduction"}, {{0, {0, 10}}});
+  CHECK_THROWS_WITH(CompareOrientations(Adult(), two, ref, {"r_upper_arm"}, "t.csv", "r.csv"),
+                    Contains("t.csv: line 1: no variable 'r_shoulder_rotation'"));
+  CHECK_THROWS_WITH(CompareOrientations(Adult(), two, ref, {}, "t.csv", "r.csv"),
+                    Contains("t.csv: line 1: no segment's three angles in common"));
+  const io::PoseTable nan = Table(names, {{0, {0, std::numeric_limits<double>::quiet_NaN(), 0}}});
+  CHECK_THROWS_WITH(CompareOrientations(Adult(), nan, ref, {}, "t.csv", "r.csv"),
+                    Contains("t.csv: frame 0 column r_shoulder_abduction: no value (NaN)"));
+  CHECK_THROWS_AS(CompareOrientations(Adult(), ref, ref, {"r_shoulder", "r_upper_arm"}), InvalidArgument);
 }
 
 }  // namespace

@@ -129,5 +129,42 @@ TEST_CASE("JointGrid: flexion x abduction around the pose, within the limits, th
   CHECK(JointGrid(model, pose, seg, 0.0, 30.0).empty());  // no step
 }
 
+TEST_CASE("RotationScan: the other representation of the long-axis direction, its rotation across the limits") {
+  const body::BodyModel& model = Adult();
+  const int seg = model.FindSegment("r_upper_arm");
+  const std::size_t first = static_cast<std::size_t>(body::JointDofIndex(seg));
+  body::Pose pose = body::ZeroPose(model);
+  // The half-twisting somersault's right arm as tracked (frame 8): flexion
+  // 177, abduction 52.5, rotation 71.5; the truth is 0 / 130 / 0.
+  pose.dof[first] = 177.0;
+  pose.dof[first + 1] = 52.5;
+  pose.dof[first + 2] = 71.5;
+  const std::vector<std::string> names = body::PointNames(model);
+  const std::size_t at = static_cast<std::size_t>(std::find(names.begin(), names.end(), "r_elbow") - names.begin());
+  REQUIRE(at < names.size());
+  const auto elbow = [&](const body::Pose& p) { return body::JointCentres(model, p)[at]; };
+  const std::vector<body::Pose> scan = RotationScan(model, pose, seg, 10.0);
+  REQUIRE(scan.size() == 18);  // rotation -88.5 .. 81.5 (from 71.5, 10 apart)
+  bool near_truth = false;
+  for (const body::Pose& p : scan) {
+    for (std::size_t d = 0; d < p.dof.size(); ++d)
+      if (d < first || d > first + 2) CHECK(p.dof[d] == pose.dof[d]);
+    CHECK(p.dof[first] == Approx(-3.0));
+    CHECK(p.dof[first + 1] == Approx(127.5));
+    CHECK(body::LimitViolations(model, p).empty());
+    // The same upper-arm direction: the elbow stays where it was.
+    CHECK(glm::length(elbow(p) - elbow(pose)) < 1e-9);
+    near_truth = near_truth || std::abs(p.dof[first + 2] - 1.5) < 1e-9;
+  }
+  CHECK(near_truth);
+  // The other representation outside the limits: nothing to scan.
+  pose.dof[first] = 30.0;  // flexion - 180 = -150 < -60 and + 180 = 210 > 180
+  CHECK(RotationScan(model, pose, seg, 10.0).empty());
+  const int knee = model.FindSegment("l_shank");
+  CHECK(RotationScan(model, body::ZeroPose(model), knee, 10.0).empty());
+  CHECK(RotationScan(model, pose, 0, 10.0).empty());
+  CHECK(RotationScan(model, pose, seg, 0.0).empty());
+}
+
 }  // namespace
 }  // namespace ellitrack::track

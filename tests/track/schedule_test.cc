@@ -76,6 +76,7 @@ dofs = ["l_wrist", "r_elbow"]
 segments = ["r_forearm"]
 isolated = true
 scan = ["r_forearm", "l_hand"]
+scan_rotation = true
 scan_step_deg = 15
 scan_range_deg = 45
 )", model, "s.toml");
@@ -100,6 +101,8 @@ scan_range_deg = 45
   CHECK(s.stages[0].scan.empty());
   CHECK(s.stages[1].isolated);
   CHECK(s.stages[1].scan == std::vector<int>{model.FindSegment("r_forearm"), model.FindSegment("l_hand")});
+  CHECK_FALSE(s.stages[0].scan_rotation);  // the default
+  CHECK(s.stages[1].scan_rotation);
   CHECK(s.stages[1].scan_step_deg == 15.0);
   CHECK(s.stages[1].scan_range_deg == 45.0);
   const int elbow = body::FindDof(model, "r_elbow_flexion");
@@ -187,6 +190,7 @@ TEST_CASE("FormatSchedule writes what ParseScheduleText reads back") {
     CHECK(back.stages[k].pairs == s.stages[k].pairs);
     CHECK(back.stages[k].isolated == s.stages[k].isolated);
     CHECK(back.stages[k].scan == s.stages[k].scan);
+    CHECK(back.stages[k].scan_rotation == s.stages[k].scan_rotation);
     CHECK(back.stages[k].scan_step_deg == s.stages[k].scan_step_deg);
     CHECK(back.stages[k].scan_range_deg == s.stages[k].scan_range_deg);
   }
