@@ -111,30 +111,52 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
                          {"passes", nlohmann::json::array()}};
   std::vector<double> scores(poses.size(), 0.0);  // of the estimates in `poses`, once a pass has run
   std::vector<std::vector<double>> sensitivity(poses.size());
+  // The last pass's starts. A frame whose start is the same again (neither
+  // neighbour's estimate changed; for the first and last frame, its own) is
+  // not searched: the search is deterministic, so it would end where it
+  // ended last time, which its estimate already is or beats.
+  std::vector<body::Pose> previous_starts;
   for (int pass = 1; pass <= passes; ++pass) {
     if (options.stop && options.stop->load()) {
       summary.interrupted = true;
       break;
     }
     const std::vector<body::Pose> starts = PassStarts(s.model, frames, poses, s.prediction.space);
+    std::vector<bool> search(poses.size(), true);
+    for (std::size_t i = 0; i < previous_starts.size(); ++i) search[i] = starts[i].dof != previous_starts[i].dof;
     std::vector<body::Pose> next(poses.size());
     std::vector<double> next_scores(poses.size());
     nlohmann::json per_frame = nlohmann::json::array();
     int improved = 0;
     FramePrefetcher prefetch(in, frames.empty() ? 0 : frames.back() + 1);
     for (std::size_t i = 0; i < poses.size(); ++i) {
-      engine.engine->SetImages(prefetch.Get(frames[i]));
-      const RefinedFrame r = RefineFrame(*engine.engine, s.model, schedule, starts[i], poses[i], track);
-      next[i] = r.result.pose;
-      next_scores[i] = r.result.score;
-      sensitivity[i] = r.result.sensitivity;
-      improved += r.improved ? 1 : 0;
-      per_frame.push_back({{"frame", frames[i]},
-                           {"previous_score", r.previous_score},
-                           {"score", r.result.score},
-                           {"improved", r.improved},
-                           {"evaluations", r.result.evaluations},
-                           {"wall_s", r.result.wall_s}});
+      if (!search[i]) {
+        next[i] = poses[i];
+        next_scores[i] = scores[i];
+        per_frame.push_back({{"frame", frames[i]},
+                             {"searched", false},
+                             {"previous_score", scores[i]},
+                             {"score", scores[i]},
+                             {"improved", false},
+                             {"evaluations", 0},
+                             {"wall_s", 0.0}});
+      } else {
+        std::size_t later = i + 1;  // the next frame searched: read ahead
+        while (later < poses.size() && !search[later]) ++later;
+        engine.engine->SetImages(prefetch.Get(frames[i], later < poses.size() ? frames[later] : -1));
+        const RefinedFrame r = RefineFrame(*engine.engine, s.model, schedule, starts[i], poses[i], track);
+        next[i] = r.result.pose;
+        next_scores[i] = r.result.score;
+        sensitivity[i] = r.result.sensitivity;
+        improved += r.improved ? 1 : 0;
+        per_frame.push_back({{"frame", frames[i]},
+                             {"searched", true},
+                             {"previous_score", r.previous_score},
+                             {"score", r.result.score},
+                             {"improved", r.improved},
+                             {"evaluations", r.result.evaluations},
+                             {"wall_s", r.result.wall_s}});
+      }
       if (options.progress)
         options.progress({pass, passes, static_cast<int>(i) + 1, static_cast<int>(poses.size()), SecondsSince(start_time)});
       if (options.stop && options.stop->load() && i + 1 < poses.size()) {  // a finished pass is still written
@@ -143,6 +165,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
       }
     }
     if (summary.interrupted) break;
+    previous_starts = starts;
     poses = std::move(next);
     scores = std::move(next_scores);
     // The pass's results, each file replaced whole; summary.json last (it

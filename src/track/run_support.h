@@ -46,7 +46,10 @@ class FramePrefetcher {
   FramePrefetcher(const FramePrefetcher&) = delete;
   FramePrefetcher& operator=(const FramePrefetcher&) = delete;
 
-  std::shared_ptr<const engine::FrameImages> Get(int frame) {
+  // The images of `frame`, then a read of `next` (default frame + 1; none
+  // when outside 0..end_frame - 1) started in the background.
+  std::shared_ptr<const engine::FrameImages> Get(int frame) { return Get(frame, frame + 1); }
+  std::shared_ptr<const engine::FrameImages> Get(int frame, int next) {
     std::shared_ptr<const engine::FrameImages> images;
     if (next_.valid() && next_frame_ == frame) {
       images = next_.get();
@@ -55,9 +58,9 @@ class FramePrefetcher {
       next_ = {};
       images = Load(frame);
     }
-    if (frame + 1 < end_) {
-      next_frame_ = frame + 1;
-      next_ = std::async(std::launch::async, [this, f = frame + 1] { return Load(f); });
+    if (next >= 0 && next < end_) {
+      next_frame_ = next;
+      next_ = std::async(std::launch::async, [this, next] { return Load(next); });
     }
     return images;
   }

@@ -88,5 +88,20 @@ TEST_CASE("refine frame: a better start replaces the estimate, a worse search ke
   }
 }
 
+TEST_CASE("refine frame: the same start ends at the same pose (what lets a pass skip an unchanged start)") {
+  const body::BodyModel& model = AdultModel();
+  RefineScene t;
+  REQUIRE(t.options.alternatives.empty());  // refinement has no hedge: the start alone decides the search
+  const body::Pose start = testing::PerturbedStart(model);
+  const RefinedFrame a = RefineFrame(t.cpu, model, t.schedule, start, start, t.options);
+  // Again, the engine's caches now warm from the first search.
+  const RefinedFrame b = RefineFrame(t.cpu, model, t.schedule, start, start, t.options);
+  CHECK(a.improved);
+  CHECK(b.improved);
+  CHECK(a.result.pose.dof == b.result.pose.dof);
+  CHECK(a.result.score == b.result.score);
+  CHECK(a.result.evaluations == b.result.evaluations);
+}
+
 }  // namespace
 }  // namespace ellitrack::track

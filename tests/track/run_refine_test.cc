@@ -53,6 +53,21 @@ TEST_CASE("refine: every frame searched again, kept only when it scores better, 
   REQUIRE(rj["passes"].size() == 2);
   CHECK(rj["passes"][1]["frames"].size() == 3);
   CHECK(rj["passes"][0]["improved"].get<int>() == rs.improved[0]);
+  // Pass 2 searches a frame again only when its start changed: when a
+  // neighbour's estimate changed in pass 1 (the first and last frame: their own).
+  for (std::size_t f = 0; f < 3; ++f) CHECK(rj["passes"][0]["frames"][f]["searched"].get<bool>());
+  auto changed = [&](std::size_t f) { return rj["passes"][0]["frames"][f]["improved"].get<bool>(); };
+  const bool start_changed[3] = {changed(0), changed(0) || changed(2), changed(2)};
+  for (std::size_t f = 0; f < 3; ++f) {
+    const nlohmann::json& fr = rj["passes"][1]["frames"][f];
+    INFO("pass 2, frame " << f);
+    CHECK(fr["searched"].get<bool>() == start_changed[f]);
+    if (!start_changed[f]) {
+      CHECK(fr["evaluations"].get<long>() == 0);
+      CHECK_FALSE(fr["improved"].get<bool>());
+      CHECK(fr["score"].get<double>() == rj["passes"][0]["frames"][f]["score"].get<double>());
+    }
+  }
   CHECK_FALSE(fs::exists(three + "/refined/pose.csv.tmp"));
 
   // A stop during a pass drops it; a stop during a pass's last frame keeps that pass.
