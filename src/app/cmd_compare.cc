@@ -54,7 +54,8 @@ void AddCompareCommand(CLI::App& app) {
       for (const std::string& f : {args->tracked, args->reference})
         if (eval::DetectTableKind(f) != eval::TableKind::kPose)
           throw InputError(f, "line 1", "--orientations compares pose tables, not joints.csv");
-      const body::BodyModel model = body::LoadModel(args->model.empty() ? DefaultModelPath() : args->model);
+      const std::string model_file = args->model.empty() ? DefaultModelPath() : args->model;
+      const body::BodyModel model = body::LoadModel(model_file);
       const io::PoseTable tracked = io::ReadPoseCsv(args->tracked), reference = io::ReadPoseCsv(args->reference);
       std::vector<std::string> segments = args->vars;
       if (args->varying) {
@@ -62,7 +63,7 @@ void AddCompareCommand(CLI::App& app) {
         if (segments.empty()) throw InputError(args->reference, "--varying", "no segment's angles change over the frames");
       }
       const eval::OrientationComparison c =
-          eval::CompareOrientations(model, tracked, reference, segments, args->tracked, args->reference);
+          eval::CompareOrientations(model, tracked, reference, segments, args->tracked, args->reference, model_file);
       std::cout << (args->json ? ToJson(c).dump(2) + "\n" : FormatTable(c));
       return;
     }

@@ -75,8 +75,9 @@ Result Compare(const body::BodyModel& model, const std::string& dir, const std::
   Result r;
   const io::PoseTable tracked = io::ReadPoseCsv(dir + "/pose.csv");
   r.poses = eval::ComparePoses(tracked, truth, moved, dir + "/pose.csv", synth_dir + "/truth.csv");
-  r.orientations = eval::CompareOrientations(model, tracked, truth, eval::VaryingSegments(model, truth),
-                                             dir + "/pose.csv", synth_dir + "/truth.csv");
+  const std::vector<std::string> moving = eval::VaryingSegments(model, truth);
+  if (!moving.empty())  // (an empty list would compare every segment)
+    r.orientations = eval::CompareOrientations(model, tracked, truth, moving, dir + "/pose.csv", synth_dir + "/truth.csv");
   r.joints = eval::CompareJointsFiles(dir + "/joints.csv", synth_dir + "/joints.csv");
   for (const eval::VariableError& v : r.poses.variables) {
     const bool mm = v.unit == eval::Unit::kMillimetre;
@@ -149,7 +150,7 @@ void Run(const DemoArgs& a) {
   nlohmann::json j;
   j["poses"] = eval::ToJson(final_result.poses);
   j["joints"] = eval::ToJson(final_result.joints);
-  j["orientations"] = eval::ToJson(final_result.orientations);
+  if (!final_result.orientations.segments.empty()) j["orientations"] = eval::ToJson(final_result.orientations);
   j["refine_passes"] = refined.passes;
   j["forward"] = {{"poses", eval::ToJson(forward.poses)}, {"joints", eval::ToJson(forward.joints)}};
   j["seconds_per_frame"] = track_s;  // tracking alone, as before the refinement
@@ -169,9 +170,10 @@ void Run(const DemoArgs& a) {
   if (a.quiet) return;
   std::printf("\n%s%s\n%s\n", have_refined ? "refined result:\n" : "",
               eval::FormatTable(final_result.poses).c_str(), eval::FormatTable(final_result.joints).c_str());
-  std::printf("segments whose angles move, free of the angle sequence (rotation between tracked and true joint "
-              "rotations; direction of the segment's long axis):\n%s",
-              eval::FormatTable(final_result.orientations).c_str());
+  if (!final_result.orientations.segments.empty())
+    std::printf("segments whose angles move, free of the angle sequence (rotation between tracked and true joint "
+                "rotations; direction of the segment's long axis):\n%s",
+                eval::FormatTable(final_result.orientations).c_str());
   if (have_refined)
     std::printf("forward pass alone: all joints RMS %.1f mm, max %.1f mm (refined: %.1f, %.1f)\n",
                 forward.joints.rms_mm, forward.joints.max_mm, final_result.joints.rms_mm,

@@ -171,6 +171,9 @@ std::array<double, 3> NearestJointAngles(const Joint& joint, const glm::dmat3& r
     bool inside = true;
     for (int a = 0; a < 3; ++a) {
       t[a] += 2.0 * kPi * std::round((near[a] - t[a]) / (2.0 * kPi));
+      // The nearest whole turn outside the limits: the next one may lie inside.
+      for (double turn : {2.0 * kPi, -2.0 * kPi})
+        if ((t[a] < lo[a] || t[a] > hi[a]) && t[a] + turn >= lo[a] && t[a] + turn <= hi[a]) t[a] += turn;
       inside = inside && t[a] >= lo[a] && t[a] <= hi[a];
     }
     if (!inside) {
@@ -181,10 +184,22 @@ std::array<double, 3> NearestJointAngles(const Joint& joint, const glm::dmat3& r
     o.angles = t;
     return o;
   };
-  const Option a = make(q), b = make(other);
-  constexpr double kSame = 1e-9;  // radians: both as near r
-  if (std::abs(a.rotation_error - b.rotation_error) <= kSame) return a.distance <= b.distance ? a.angles : b.angles;
-  return a.rotation_error < b.rotation_error ? a.angles : b.angles;
+  // A third option: the fit into the limits from `near` itself. At a
+  // gimbal lock (middle angle +-90) the exact triples form a family that
+  // the decomposition's two miss, `near`'s among them.
+  Option c;
+  c.angles = FitInsideLimits(joint, r, near, lo, hi);
+  c.rotation_error = RotationDistance(JointRotation(joint, c.angles), r);
+  for (int k = 0; k < 3; ++k) c.distance += (c.angles[k] - near[k]) * (c.angles[k] - near[k]);
+  // The nearest r, then (among those as near, within 1e-9 rad) the nearest `near`.
+  constexpr double kSame = 1e-9;
+  const std::array<Option, 3> options = {make(q), make(other), c};
+  const Option* best = &options[0];
+  for (const Option& o : options)
+    if (o.rotation_error < best->rotation_error - kSame ||
+        (o.rotation_error <= best->rotation_error + kSame && o.distance < best->distance))
+      best = &o;
+  return best->angles;
 }
 
 std::optional<glm::dmat3> BestFitRotation(const std::vector<glm::dvec3>& a, const std::vector<glm::dvec3>& b,

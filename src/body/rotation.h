@@ -48,7 +48,9 @@ double RotationDistance(const glm::dmat3& a, const glm::dmat3& b);
 // limits to the triple whose rotation is nearest r (coordinate descent on
 // the rotation distance, from the clamped triple: near a gimbal lock the
 // other two angles take up what a limit cuts off) and the nearer to r is
-// returned. Used to predict and interpolate
+// returned. The same descent from `near` itself is a third option: at an
+// exact gimbal lock (middle angle +-90, e.g. a hip at its 90 degree
+// abduction limit) r has a whole family of triples, `near`'s among them. Used to predict and interpolate
 // poses in rotation space (track/prediction.h) without the angle sequence's
 // gimbal lock sending a joint to the other branch.
 std::array<double, 3> NearestJointAngles(const Joint& joint, const glm::dmat3& r, const std::array<double, 3>& near,

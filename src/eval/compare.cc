@@ -312,7 +312,8 @@ glm::dmat3 SegmentRotation(const body::BodyModel& model, int seg, const io::Pose
 
 OrientationComparison CompareOrientations(const body::BodyModel& model, const io::PoseTable& tracked,
                                           const io::PoseTable& reference, const std::vector<std::string>& segments,
-                                          const std::string& tracked_file, const std::string& reference_file) {
+                                          const std::string& tracked_file, const std::string& reference_file,
+                                          const std::string& model_file) {
   // The segments asked for (all with their angles in both tables when none).
   std::vector<int> chosen;
   auto has_angles = [&](const io::PoseTable& t, int seg) {
@@ -331,8 +332,9 @@ OrientationComparison CompareOrientations(const body::BodyModel& model, const io
       int seg = -1;
       for (int k = 0; k < model.SegmentCount() && seg < 0; ++k)
         if (model.segments[static_cast<std::size_t>(k)].name == name || JointName(model, k) == name) seg = k;
-      if (seg < 0) throw InvalidArgument("no segment or joint '" + name + "' in the model");
-      if (wanted[static_cast<std::size_t>(seg)]) throw InvalidArgument("segment '" + name + "' requested twice");
+      if (seg < 0) throw InputError(model_file, "--vars", "no segment or joint '" + name + "'");
+      if (wanted[static_cast<std::size_t>(seg)])
+        throw InputError(model_file, "--vars", "segment '" + name + "' requested twice");
       wanted[static_cast<std::size_t>(seg)] = true;
       for (const auto& [table, file] : {std::pair{&reference, &reference_file}, std::pair{&tracked, &tracked_file}})
         for (const std::string& n : AngleNames(model, seg))

@@ -125,12 +125,14 @@ struct OrientationComparison {
 // have (error if none); else these segments (segment or joint names, e.g.
 // "r_upper_arm" or "r_shoulder"; "pelvis" or "root" for the root), in model
 // order, each needing its three angles in both tables (error naming the
-// file). Angles in the tables are degrees; errors are degrees.
+// file); a name the model lacks is an InputError naming `model_file` and
+// "--vars". Angles in the tables are degrees; errors are degrees.
 OrientationComparison CompareOrientations(const body::BodyModel& model, const io::PoseTable& tracked,
                                           const io::PoseTable& reference,
                                           const std::vector<std::string>& segments = {},
                                           const std::string& tracked_file = "tracked",
-                                          const std::string& reference_file = "reference");
+                                          const std::string& reference_file = "reference",
+                                          const std::string& model_file = "model");
 // The segments (names) with an angle among VaryingVariables(reference).
 std::vector<std::string> VaryingSegments(const body::BodyModel& model, const io::PoseTable& reference);
 

@@ -80,6 +80,10 @@ struct RefineRunOptions {
   // ends the run, dropping the pass in progress (the files hold the last
   // complete pass). Borrowed; may be null.
   const std::atomic<bool>* stop = nullptr;
+  // A frame whose start is the same as in the pass before is not searched
+  // again (the same files: the search is deterministic); false searches
+  // every frame in every pass (for checking that claim).
+  bool skip_unchanged = true;
 };
 
 struct RefineSummary {

@@ -123,40 +123,36 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
     }
     const std::vector<body::Pose> starts = PassStarts(s.model, frames, poses, s.prediction.space);
     std::vector<bool> search(poses.size(), true);
-    for (std::size_t i = 0; i < previous_starts.size(); ++i) search[i] = starts[i].dof != previous_starts[i].dof;
+    if (options.skip_unchanged)
+      for (std::size_t i = 0; i < previous_starts.size(); ++i) search[i] = starts[i].dof != previous_starts[i].dof;
     std::vector<body::Pose> next(poses.size());
     std::vector<double> next_scores(poses.size());
     nlohmann::json per_frame = nlohmann::json::array();
     int improved = 0;
     FramePrefetcher prefetch(in, frames.empty() ? 0 : frames.back() + 1);
     for (std::size_t i = 0; i < poses.size(); ++i) {
-      if (!search[i]) {
-        next[i] = poses[i];
-        next_scores[i] = scores[i];
-        per_frame.push_back({{"frame", frames[i]},
-                             {"searched", false},
-                             {"previous_score", scores[i]},
-                             {"score", scores[i]},
-                             {"improved", false},
-                             {"evaluations", 0},
-                             {"wall_s", 0.0}});
-      } else {
+      // Skipped: the estimate and its sensitivity stay, as a search would leave them.
+      RefinedFrame r;
+      r.result.pose = poses[i];
+      r.result.score = r.previous_score = scores[i];
+      r.result.sensitivity = sensitivity[i];
+      if (search[i]) {
         std::size_t later = i + 1;  // the next frame searched: read ahead
         while (later < poses.size() && !search[later]) ++later;
         engine.engine->SetImages(prefetch.Get(frames[i], later < poses.size() ? frames[later] : -1));
-        const RefinedFrame r = RefineFrame(*engine.engine, s.model, schedule, starts[i], poses[i], track);
-        next[i] = r.result.pose;
-        next_scores[i] = r.result.score;
-        sensitivity[i] = r.result.sensitivity;
-        improved += r.improved ? 1 : 0;
-        per_frame.push_back({{"frame", frames[i]},
-                             {"searched", true},
-                             {"previous_score", r.previous_score},
-                             {"score", r.result.score},
-                             {"improved", r.improved},
-                             {"evaluations", r.result.evaluations},
-                             {"wall_s", r.result.wall_s}});
+        r = RefineFrame(*engine.engine, s.model, schedule, starts[i], poses[i], track);
       }
+      next[i] = r.result.pose;
+      next_scores[i] = r.result.score;
+      sensitivity[i] = r.result.sensitivity;
+      improved += r.improved ? 1 : 0;
+      per_frame.push_back({{"frame", frames[i]},
+                           {"searched", static_cast<bool>(search[i])},
+                           {"previous_score", r.previous_score},
+                           {"score", r.result.score},
+                           {"improved", r.improved},
+                           {"evaluations", r.result.evaluations},
+                           {"wall_s", r.result.wall_s}});
       if (options.progress)
         options.progress({pass, passes, static_cast<int>(i) + 1, static_cast<int>(poses.size()), SecondsSince(start_time)});
       if (options.stop && options.stop->load() && i + 1 < poses.size()) {  // a finished pass is still written

@@ -32,7 +32,8 @@ struct EngineHolder {
 EngineHolder MakeEngine(const std::string& device);
 
 // Reads frames one ahead on a background thread: while frame f is tracked,
-// frame f + 1 is read, undistorted and packed into its pyramid. The inputs
+// the next frame asked for (f + 1, or the one Get names: the refinement's
+// next frame searched) is read, undistorted and packed into its pyramid. The inputs
 // are used only by that thread while a read is pending (Get waits for it
 // first), so their readers need no locking. A read's error (missing or
 // unreadable frame) is thrown by the Get that asks for that frame, at the

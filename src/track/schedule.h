@@ -109,9 +109,9 @@ struct Schedule {
   // After the rounds, at full resolution, each joint whose angle sequence
   // has another representation of its segment's direction inside the limits
   // (track/moves.h RotationScan: the template's shoulders) is tried there:
-  // the best of RotationScan, then a single-variable search of that limb's
-  // joints (the joint's and its descendants'), kept only when the frame's
-  // score falls. The two sides differ only in the rotation about the limb's
+  // the best of RotationScan (its rotation 10 degrees apart), then a
+  // single-variable search of that limb's joints (the joint's and its
+  // descendants'), kept only when the frame's score falls. The two sides differ only in the rotation about the limb's
   // own axis and in the forearm, so a search that settled on the wrong one
   // does not cross over by itself.
   bool branch_check = false;

@@ -16,6 +16,15 @@ double MaxAbsDiff(const glm::dmat3& a, const glm::dmat3& b) {
   return m;
 }
 
+// Flexion about -y, abduction about +x, rotation about -z, in that order
+// (the template's left shoulder and hip): abduction is the middle angle.
+Joint ShoulderLikeJoint() {
+  Joint j;
+  j.axis = {SignedAxis{1, -1}, SignedAxis{0, 1}, SignedAxis{2, -1}};
+  j.order = {0, 1, 2};
+  return j;
+}
+
 }  // namespace
 
 TEST_CASE("AxisRotation is right-handed", "[body][rotation]") {
@@ -84,11 +93,7 @@ TEST_CASE("RotationDistance is the angle of the relative rotation", "[body][rota
 }
 
 TEST_CASE("NearestJointAngles picks the branch nearest the reference, inside the limits", "[body][rotation]") {
-  // A shoulder-like joint: flexion about -y, abduction about +x, rotation
-  // about -z, in that order; abduction is the sequence's middle angle.
-  Joint j;
-  j.axis = {SignedAxis{1, -1}, SignedAxis{0, 1}, SignedAxis{2, -1}};
-  j.order = {0, 1, 2};
+  const Joint j = ShoulderLikeJoint();
   const std::array<Limits, 3> wide = {Limits{-360, 360}, Limits{-360, 360}, Limits{-360, 360}};
   const std::array<double, 3> q = {Radians(20), Radians(130), Radians(10)};
   const glm::dmat3 r = JointRotation(j, q);
@@ -138,4 +143,29 @@ TEST_CASE("NearestJointAngles picks the branch nearest the reference, inside the
   CHECK(Degrees(taken_up[0]) == Approx(-60.0));
   CHECK(Degrees(RotationDistance(JointRotation(j, taken_up), locked)) < 1.0);
   CHECK(Degrees(RotationDistance(JointRotation(j, {Radians(-60), Radians(88), Radians(-20)}), locked)) > 10.0);
+}
+
+TEST_CASE("NearestJointAngles at an exact gimbal lock keeps the reference's own triple", "[body][rotation]") {
+  // A hip-like joint at its 90-degree abduction limit: flexion and rotation
+  // then turn about the same axis, and (20, 90, 30) is one of a family.
+  const Joint j = ShoulderLikeJoint();
+  const std::array<Limits, 3> hip = {Limits{-30, 140}, Limits{-30, 90}, Limits{-45, 45}};
+  const std::array<double, 3> q = {Radians(20), Radians(90), Radians(30)};
+  const std::array<double, 3> back = NearestJointAngles(j, JointRotation(j, q), q, hip);
+  for (int a = 0; a < 3; ++a) CHECK(Degrees(back[a]) == Approx(Degrees(q[a])).margin(1e-6));
+}
+
+TEST_CASE("NearestJointAngles tries the next whole turn when the nearest lies outside the limits", "[body][rotation]") {
+  // Shoulder limits span more than 180 degrees: the turn nearest the
+  // reference can fall outside while the one after lies inside.
+  const Joint j = ShoulderLikeJoint();
+  const std::array<Limits, 3> shoulder = {Limits{-60, 180}, Limits{-30, 180}, Limits{-90, 90}};
+  const std::array<double, 3> t = {Radians(-59.2), Radians(97.4), Radians(-43.7)};
+  const glm::dmat3 r = JointRotation(j, t);
+  const std::array<double, 3> got = NearestJointAngles(j, r, {Radians(165.4), Radians(26.7), Radians(-14.6)}, shoulder);
+  CHECK(RotationDistance(JointRotation(j, got), r) < 1e-9);
+  for (int a = 0; a < 3; ++a) {
+    CHECK(Degrees(got[a]) >= shoulder[a].min - 1e-9);
+    CHECK(Degrees(got[a]) <= shoulder[a].max + 1e-9);
+  }
 }

@@ -111,6 +111,9 @@ TEST_CASE("ellitrack compare --orientations: per segment, free of the angle sequ
   RequireOneLineError(Run(dir, "compare " + dir.File("pose.csv") + " " + dir.File("ref.csv") +
                                    " --orientations --model " + dir.File("nope.toml")),
                       "nope.toml");
+  RequireOneLineError(Run(dir, "compare " + dir.File("pose.csv") + " " + dir.File("ref.csv") +
+                                   " --orientations --vars r_wing"),
+                      "adult.toml: --vars: no segment or joint 'r_wing'");
 }
 
 TEST_CASE("ellitrack compare fails with one line and exit code 1") {

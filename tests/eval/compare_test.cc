@@ -249,7 +249,8 @@ TEST_CASE("CompareOrientations: the other representation of an arm's direction i
 TEST_CASE("CompareOrientations errors: unknown segment, missing angle, NaN, nothing in common") {
   const std::vector<std::string> names = {"r_shoulder_flexion", "r_shoulder_abduction", "r_shoulder_rotation"};
   const io::PoseTable ref = Table(names, {{0, {0, 10, 0}}});
-  CHECK_THROWS_WITH(CompareOrientations(Adult(), ref, ref, {"r_wing"}), Contains("no segment or joint 'r_wing'"));
+  CHECK_THROWS_WITH(CompareOrientations(Adult(), ref, ref, {"r_wing"}, "t.csv", "r.csv", "adult.toml"),
+                    Contains("adult.toml: --vars: no segment or joint 'r_wing'"));
   const io::PoseTable two = Table({"r_shoulder_flexion", "r_shoulder_abduction"}, {{0, {0, 10}}});
   CHECK_THROWS_WITH(CompareOrientations(Adult(), two, ref, {"r_upper_arm"}, "t.csv", "r.csv"),
                     Contains("t.csv: line 1: no variable 'r_shoulder_rotation'"));
@@ -258,7 +259,8 @@ TEST_CASE("CompareOrientations errors: unknown segment, missing angle, NaN, noth
   const io::PoseTable nan = Table(names, {{0, {0, std::numeric_limits<double>::quiet_NaN(), 0}}});
   CHECK_THROWS_WITH(CompareOrientations(Adult(), nan, ref, {}, "t.csv", "r.csv"),
                     Contains("t.csv: frame 0 column r_shoulder_abduction: no value (NaN)"));
-  CHECK_THROWS_AS(CompareOrientations(Adult(), ref, ref, {"r_shoulder", "r_upper_arm"}), InvalidArgument);
+  CHECK_THROWS_WITH(CompareOrientations(Adult(), ref, ref, {"r_shoulder", "r_upper_arm"}),
+                    Contains("--vars: segment 'r_upper_arm' requested twice"));
 }
 
 }  // namespace

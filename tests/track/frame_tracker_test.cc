@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 
 #include <catch2/catch.hpp>
 
@@ -337,6 +338,58 @@ double ArmError(bool scan) {
   if (scan) schedule.stages[2].scan = {model.FindSegment("l_upper_arm")};
   const FrameResult r = TrackFrame(cpu, model, schedule, start, options);
   return r.pose.dof[static_cast<std::size_t>(abduction)] - seq.truth[0].dof[static_cast<std::size_t>(abduction)];
+}
+
+// The right arm started on the other side of its angle sequence: the
+// truth's (0, 35, 0), its elbow bent 60 degrees (so that the arm's turn
+// about its own axis shows), is also (180, 145, 180); the start (180, 145,
+// 90) points the upper arm the same way, turned 90 degrees about its own
+// axis, and the rotation's +-90 limits keep a local search from the exact
+// twin. One full-resolution single-variable round of the arms stage alone
+// (the shoulder and elbow), no hedge; `setup` switches the remedy on.
+// Returns the abduction error (deg).
+double OtherSideError(const std::function<void(Schedule&)>& setup) {
+  const body::BodyModel& model = AdultModel();
+  OneFrame one(160, 120, [&](body::Pose& p) { testing::Set(model, p, "r_elbow_flexion", 60.0); });
+  const body::Pose truth = one.seq.truth[0];
+  const int flexion = body::FindDof(model, "r_shoulder_flexion");
+  body::Pose start = truth;
+  start.dof[static_cast<std::size_t>(flexion)] = 180.0;
+  start.dof[static_cast<std::size_t>(flexion + 1)] = 180.0 - truth.dof[static_cast<std::size_t>(flexion + 1)];
+  start.dof[static_cast<std::size_t>(flexion + 2)] = 90.0;
+  Schedule schedule = DefaultSchedule(model);
+  schedule.stages.resize(3);
+  schedule.rounds = {Round{0, 0.25, Method::kSingle, 0.25, 0.5, false}};
+  for (Stage& st : schedule.stages) st.dofs.clear(), st.scan.clear();
+  const int elbow = body::FindDof(model, "r_elbow_flexion");
+  schedule.stages[2].dofs = {flexion, flexion + 1, flexion + 2, elbow, elbow + 1, elbow + 2};
+  setup(schedule);
+  const FrameResult r = TrackFrame(one.cpu, model, schedule, start, one.options);
+  return r.pose.dof[static_cast<std::size_t>(flexion + 1)] - truth.dof[static_cast<std::size_t>(flexion + 1)];
+}
+
+TEST_CASE("the branch check brings an arm back from the other side of its angle sequence") {
+  const double with_check = OtherSideError([](Schedule& s) { s.branch_check = true; });
+  const double without = OtherSideError([](Schedule&) {});
+  INFO("abduction error with the branch check " << with_check << " deg, without " << without << " deg");
+  CHECK(std::abs(with_check) <= 4.0);
+  CHECK(std::abs(without) > 60.0);  // still on the other side: 145 against 35
+}
+
+TEST_CASE("the scan's rotation batch finds the other side a narrow joint scan cannot reach") {
+  const int arm = AdultModel().FindSegment("r_upper_arm");
+  auto narrow = [&](bool rotation) {
+    return [=](Schedule& s) {
+      s.stages[2].scan = {arm};
+      s.stages[2].scan_range_deg = 20.0;  // the grid stays on the start's side
+      s.stages[2].scan_rotation = rotation;
+    };
+  };
+  const double with_rotation = OtherSideError(narrow(true));
+  const double without = OtherSideError(narrow(false));
+  INFO("abduction error with the rotation batch " << with_rotation << " deg, without " << without << " deg");
+  CHECK(std::abs(with_rotation) <= 4.0);
+  CHECK(std::abs(without) > 60.0);
 }
 
 TEST_CASE("the first round's joint scan finds an arm the start put 70 degrees off") {

@@ -69,6 +69,12 @@ TEST_CASE("prediction: optional cap on the change from the last result") {
   const body::Pose p = PredictPose(model, h, body::ZeroPose(model), options);
   CHECK(Get(p, "root_x") == Approx(0.35));
   CHECK(Get(p, "l_hip_flexion") == Approx(28.0));
+  // As rotations the cap bounds each joint's rotation change (one angle moving: the same).
+  options.space = PredictionSpace::kRotations;
+  const body::Pose r = PredictPose(model, h, body::ZeroPose(model), options);
+  CHECK(Get(r, "root_x") == Approx(0.35));
+  CHECK(Get(r, "l_hip_flexion") == Approx(28.0));
+  CHECK(Get(r, "l_hip_abduction") == Approx(0.0).margin(1e-9));
 }
 
 // The left shoulder's rotation in pose p.

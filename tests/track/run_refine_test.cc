@@ -70,6 +70,27 @@ TEST_CASE("refine: every frame searched again, kept only when it scores better, 
   }
   CHECK_FALSE(fs::exists(three + "/refined/pose.csv.tmp"));
 
+  {  // Three passes: frames with unchanged starts are skipped, and the files are those of searching every frame.
+    RefineRunOptions three_passes = ro;
+    three_passes.passes = 3;
+    three_passes.progress = {};
+    RunRefine(s, three_passes);
+    const nlohmann::json sj = nlohmann::json::parse(ReadFile(three + "/refined/summary.json"));
+    const std::string pose_skipped = ReadFile(three + "/refined/pose.csv");
+    const std::string sensitivity_skipped = ReadFile(three + "/refined/sensitivity.csv");
+    int skipped = 0;
+    for (const auto& pass : sj["passes"])
+      for (const auto& fr : pass["frames"]) skipped += fr["searched"].get<bool>() ? 0 : 1;
+    REQUIRE(skipped > 0);  // else this part tests nothing
+    three_passes.skip_unchanged = false;
+    RunRefine(s, three_passes);
+    const nlohmann::json all = nlohmann::json::parse(ReadFile(three + "/refined/summary.json"));
+    for (const auto& pass : all["passes"])
+      for (const auto& fr : pass["frames"]) CHECK(fr["searched"].get<bool>());
+    CHECK(ReadFile(three + "/refined/pose.csv") == pose_skipped);
+    CHECK(ReadFile(three + "/refined/sensitivity.csv") == sensitivity_skipped);
+  }
+
   // A stop during a pass drops it; a stop during a pass's last frame keeps that pass.
   std::atomic<bool> stop{false};
   RefineRunOptions stopped = ro;

@@ -70,12 +70,9 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
   {  // every stage run, in order; their evaluations add up to the stage totals
     const nlohmann::json& f0 = summary["frames"][0];
     REQUIRE(!f0["stages"].empty());  // stages without free DoF do not run
-    CHECK(f0["stages"].size() <= s.schedule.rounds.size() * s.schedule.stages.size() + 2);
+    CHECK(f0["stages"].size() <= s.schedule.rounds.size() * s.schedule.stages.size() + 1);
     CHECK(f0["stages"].back()["stage"].get<std::string>() == "sensitivity");  // after the last round
-    // ... and after the branch check, when a shoulder had another side to try.
-    std::size_t last_round = f0["stages"].size() - 2;
-    if (f0["stages"][last_round]["stage"].get<std::string>() == "branch_check") --last_round;
-    CHECK(f0["stages"][last_round]["round"].get<std::size_t>() == s.schedule.rounds.size() - 1);
+    CHECK(f0["stages"][f0["stages"].size() - 2]["round"].get<std::size_t>() == s.schedule.rounds.size() - 1);
     CHECK(f0["stages"][0]["stage"].get<std::string>() == s.schedule.stages[0].name);
     CHECK(f0["stages"][0]["level"].get<int>() == s.schedule.rounds[0].level);
     long root = 0;

@@ -55,6 +55,7 @@ TEST_CASE("schedule from TOML: stages, rounds, fixed DoF and joint/root shorthan
   const Schedule s = ParseScheduleText(R"(
 fixed = ["l_wrist", "root_y"]
 max_evaluations = 500
+branch_check = true
 [[round]]
 level = 1
 step_scale = 0.5
@@ -81,6 +82,8 @@ scan_step_deg = 15
 scan_range_deg = 45
 )", model, "s.toml");
   CHECK(s.max_evaluations == 500);
+  CHECK(s.branch_check);
+  CHECK_FALSE(DefaultSchedule(model).branch_check);
   REQUIRE(s.rounds.size() == 2);
   CHECK(s.rounds[0].level == 1);
   CHECK(s.rounds[0].step_scale == 0.5);
@@ -165,11 +168,14 @@ TEST_CASE("FormatSchedule writes what ParseScheduleText reads back") {
   s.stages[0].name = "root \"quoted\"";
   s.rounds[1].whole_body = true;
   s.rounds[2].step_scale = 0.1;
+  s.branch_check = true;        // not the defaults, so that the round trip shows
+  s.stages[2].scan_rotation = true;
   const std::string text = FormatSchedule(s, model);
   INFO(text);
   const Schedule back = ParseScheduleText(text, model, "formatted");
   CHECK(back.free == s.free);
   CHECK(back.max_evaluations == s.max_evaluations);
+  CHECK(back.branch_check);
   REQUIRE(back.rounds.size() == s.rounds.size());
   for (std::size_t r = 0; r < s.rounds.size(); ++r) {
     CHECK(back.rounds[r].level == s.rounds[r].level);

@@ -5,6 +5,7 @@
 // so that tracking is not trivially exact.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -100,8 +101,11 @@ struct SyntheticSequence {
 // at z = 0.9 m; `frames` frames of TruePose rendered from a body whose
 // solids are scaled by `shape_scale`. Without backgrounds the targets show
 // the body over black.
+// `adjust`, when given, changes each frame's TruePose before it is rendered
+// (and is the truth).
 inline SyntheticSequence MakeSequence(int frames, int width = 160, int height = 120, bool with_backgrounds = true,
-                                      double shape_scale = 1.03, std::uint32_t seed = 5) {
+                                      double shape_scale = 1.03, std::uint32_t seed = 5,
+                                      const std::function<void(body::Pose&)>& adjust = {}) {
   const body::BodyModel& model = AdultModel();
   body::BodyModel shaped = model;
   for (auto& seg : shaped.segments)
@@ -125,6 +129,7 @@ inline SyntheticSequence MakeSequence(int frames, int width = 160, int height = 
   std::normal_distribution<double> noise(0.0, 2.0);
   for (int f = 0; f < frames; ++f) {
     s.truth.push_back(TruePose(model, f));
+    if (adjust) adjust(s.truth.back());
     const auto renders = cpu.RenderViews(body::PoseEllipsoids(shaped, s.truth.back()), ~std::uint64_t{0}, 0);
     std::vector<cv::Mat> targets;
     for (const auto& r : renders) {
@@ -144,7 +149,8 @@ struct OneFrame {
   SyntheticSequence seq;
   engine::CpuEngine cpu;
   TrackOptions options;
-  explicit OneFrame(int width = 160, int height = 120) : seq(MakeSequence(1, width, height)) {
+  explicit OneFrame(int width = 160, int height = 120, const std::function<void(body::Pose&)>& adjust = {})
+      : seq(MakeSequence(1, width, height, true, 1.03, 5, adjust)) {
     cpu.SetScene(seq.views, seq.lighting);
     cpu.SetImages(seq.Images(0));
     options.score.weights.background = true;
