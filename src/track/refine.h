@@ -26,7 +26,7 @@
 namespace ellitrack::track {
 
 struct RefineOptions {
-  int passes = 4;       // >= 0; 0 = no refinement (4: session 5, over three noise draws)
+  int passes = 6;       // >= 0; 0 = no refinement (6: session 5, over three noise draws)
   // The schedule's rounds from this index on; the first of them also runs
   // the stages' joint scans (TrackFrame: round 0), at its level (1/2 by default).
   int first_round = 1;

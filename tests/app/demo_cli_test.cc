@@ -31,7 +31,7 @@ TEST_CASE("ellitrack demo renders, tracks and compares (reduced: 3 frames, 384x2
   test_support::TempDir dir;
   const std::string out_dir = dir.File("demo");
   std::string out, err;
-  // Two refinement passes (the bounds below were measured with two; the default is 4).
+  // Two refinement passes (the bounds below were measured with two; the default is 6).
   const int code = Run(dir, "demo --out " + out_dir + " --scale 0.5 --frames 0:3 --passes 2 --device cpu", out, err);
   INFO(out << err);
   REQUIRE(code == 0);

@@ -63,7 +63,7 @@ TEST_CASE("a minimal session gets every default, paths relative to the session f
   CHECK(s.output.montage);
   CHECK(s.output.montage_scale == 0.5);
   CHECK(s.output.sensitivity);
-  CHECK(s.refine.passes == 4);
+  CHECK(s.refine.passes == 6);
   CHECK(s.refine.first_round == 1);
   CHECK(s.schedule_text == FormatSchedule(DefaultSchedule(s.model), s.model));
 }
