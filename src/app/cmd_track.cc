@@ -5,8 +5,9 @@
 // is a terminal; --quiet silences it and the closing line. SIGINT / SIGTERM
 // stop after the current frame with the outputs closed (exit code 130).
 // `ellitrack refine SESSION.toml [--out DIR] [--passes N] [--device NAME]
-//  [--quiet]`: the temporal refinement of a track's results into
-// DIR/refined/ (track/run.h RunRefine); a stop drops the pass in progress.
+//  [--resume] [--quiet]`: the temporal refinement of a track's results into
+// DIR/refined/ (track/run.h RunRefine); after a stop, --resume continues
+// from the journal.
 #include <signal.h>
 #include <unistd.h>
 
@@ -129,13 +130,16 @@ void RunRefineCommand(const RefineArgs& a) {
   PrintValidation(s.validation_messages);
   const std::string& dir = s.out_dir;
   if (s.interrupted) {
-    std::fprintf(stderr, "\nellitrack: interrupted; %s holds %d complete passes\n", dir.c_str(), s.passes);
+    std::fprintf(stderr, "\nellitrack: interrupted; %s holds %d complete passes; continue with --resume\n", dir.c_str(),
+                 s.passes);
     throw ExitCode{130};
   }
   if (a.quiet) return;
   std::printf("refined %d frames in %d passes (estimates changed:", s.frames, s.passes);
   for (int n : s.improved) std::printf(" %d", n);
-  std::printf(") in %.1f s on %s; outputs in %s\n", s.wall_s, s.device.c_str(), dir.c_str());
+  std::printf(") in %.1f s on %s", s.wall_s, s.device.c_str());
+  if (s.resumed > 0) std::printf(", %d frame visits taken from the journal", s.resumed);
+  std::printf("; outputs in %s\n", dir.c_str());
 }
 
 }  // namespace
@@ -149,6 +153,7 @@ void AddRefineCommand(CLI::App& app) {
   cmd->add_option("--passes", args->run.passes, "Passes over the sequence (default: the session's refine.passes)")
       ->check(CLI::Range(0, 100));
   cmd->add_option("--device", args->run.device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
+  cmd->add_flag("--resume", args->run.resume, "Continue an interrupted refinement (DIR/refined/journal.jsonl)");
   cmd->add_flag("--quiet", args->quiet, "No progress, no closing line");
   cmd->callback([args] { RunRefineCommand(*args); });
 }

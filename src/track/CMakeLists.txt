@@ -15,6 +15,7 @@ add_library(ellitrack_track STATIC
   run.cc
   run_support.cc
   run_refine.cc
+  refine_journal.cc
 )
 target_include_directories(ellitrack_track PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(ellitrack_track

@@ -77,9 +77,13 @@ struct RefineRunOptions {
   std::function<void(const std::string&)> warn;         // may be empty
   std::function<void(const RefineProgress&)> progress;  // after every frame of every pass; may be empty
   // Checked before every pass and after every frame but a pass's last: true
-  // ends the run, dropping the pass in progress (the files hold the last
-  // complete pass). Borrowed; may be null.
+  // ends the run (the refined files hold the last complete pass, the
+  // journal every finished frame). Borrowed; may be null.
   const std::atomic<bool>* stop = nullptr;
+  // Continue an interrupted run from DIR/refined/journal.jsonl (its frames
+  // are not searched again; the files end as an uninterrupted run's). No
+  // journal: a warning, and the run starts from the beginning.
+  bool resume = false;
   // A frame whose start is the same as in the pass before is not searched
   // again (the same files: the search is deterministic); false searches
   // every frame in every pass (for checking that claim).
@@ -94,6 +98,7 @@ struct RefineSummary {
   std::string device;
   double wall_s = 0;
   bool interrupted = false;
+  int resumed = 0;            // frames of passes taken from the journal instead of searched
   std::vector<std::string> validation_messages;
 };
 
@@ -106,6 +111,8 @@ struct RefineSummary {
 //   DIR/refined/summary.json  settings (source, passes, first_round), device,
 //                             per pass and frame: previous_score, score,
 //                             improved, evaluations, wall_s
+// and appends every finished frame of every pass to DIR/refined/journal.jsonl
+// (track/refine_journal.h), which options.resume continues from.
 // Each frame is searched with the session's schedule from refine.first_round
 // on and its images read again. Throws InputError for a missing or
 // malformed pose.csv, a frame outside the inputs, and as RunTrack.

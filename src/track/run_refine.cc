@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "io/result_csv.h"
 #include "track/refine.h"
+#include "track/refine_journal.h"
 #include "track/run.h"
 #include "track/run_support.h"
 #include "track/session_inputs.h"
@@ -92,13 +93,30 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   engine.engine->SetScene(in.views(), SessionLighting(s, in.cameras()));
   summary.device = engine.engine->name();
 
-  // This run's files replace an earlier run's (none left from it, even if this one stops early).
+  // A new run's files replace an earlier run's (none left from it, even if
+  // this one stops early); a resumed run continues the journal.
   const fs::path out = fs::path(dir) / "refined";
   fs::create_directories(out);
-  for (const char* name : {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json"}) {
-    std::error_code ignored;
-    fs::remove(out / name, ignored);
-  }
+  const std::string journal_path = (out / "journal.jsonl").string();
+  // What decides the results (a resumed run must match it).
+  const nlohmann::json header = {{"journal", 1},
+                                 {"source_digest", FileDigest(source)},
+                                 {"rows", poses.size()},
+                                 {"model_digest", FileDigest(s.model_file)},
+                                 {"schedule", s.schedule_text},
+                                 {"first_round", s.refine.first_round},
+                                 {"prediction_space", s.prediction.space == PredictionSpace::kRotations ? "rotations" : "angles"},
+                                 {"skip_unchanged", options.skip_unchanged}};
+  const bool resume = options.resume && fs::exists(journal_path);
+  if (options.resume && !resume) Warn(options.warn, {journal_path + ": no journal to resume; refining from the first pass"});
+  if (!resume)
+    for (const char* name : {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json"}) {
+      std::error_code ignored;
+      fs::remove(out / name, ignored);
+    }
+  RefineJournal journal = resume ? RefineJournal::Resume(journal_path, header, poses.empty() ? 0 : poses[0].dof.size())
+                                 : RefineJournal::Create(journal_path, header);
+  std::size_t replayed = 0;  // journal entries used so far
   TrackOptions track;
   track.score = s.score;
   if (s.output.sensitivity) track.sensitivity = SensitivityOptions{};
@@ -131,6 +149,21 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
     int improved = 0;
     FramePrefetcher prefetch(in, frames.empty() ? 0 : frames.back() + 1);
     for (std::size_t i = 0; i < poses.size(); ++i) {
+      if (replayed < journal.entries().size()) {  // done before the interruption
+        const JournalEntry& e = journal.entries()[replayed];
+        if (e.pass != pass || e.index != static_cast<int>(i))
+          throw InputError(journal_path, "line " + std::to_string(replayed + 2),
+                           "pass " + std::to_string(e.pass) + " row " + std::to_string(e.index) + " where pass " +
+                               std::to_string(pass) + " row " + std::to_string(i) + " was expected");
+        next[i] = body::Pose{e.pose};
+        next_scores[i] = e.score;
+        sensitivity[i] = e.sensitivity;
+        improved += e.improved ? 1 : 0;
+        per_frame.push_back(e.record);
+        ++replayed;
+        ++summary.resumed;
+        continue;
+      }
       // Skipped: the estimate and its sensitivity stay, as a search would leave them.
       RefinedFrame r;
       r.result.pose = poses[i];
@@ -146,13 +179,15 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
       next_scores[i] = r.result.score;
       sensitivity[i] = r.result.sensitivity;
       improved += r.improved ? 1 : 0;
-      per_frame.push_back({{"frame", frames[i]},
-                           {"searched", static_cast<bool>(search[i])},
-                           {"previous_score", r.previous_score},
-                           {"score", r.result.score},
-                           {"improved", r.improved},
-                           {"evaluations", r.result.evaluations},
-                           {"wall_s", r.result.wall_s}});
+      const nlohmann::json record = {{"frame", frames[i]},
+                                     {"searched", static_cast<bool>(search[i])},
+                                     {"previous_score", r.previous_score},
+                                     {"score", r.result.score},
+                                     {"improved", r.improved},
+                                     {"evaluations", r.result.evaluations},
+                                     {"wall_s", r.result.wall_s}};
+      journal.Append({pass, static_cast<int>(i), r.result.pose.dof, r.result.sensitivity, record});
+      per_frame.push_back(record);
       if (options.progress)
         options.progress({pass, passes, static_cast<int>(i) + 1, static_cast<int>(poses.size()), SecondsSince(start_time)});
       if (options.stop && options.stop->load() && i + 1 < poses.size()) {  // a finished pass is still written

@@ -43,6 +43,15 @@ TEST_CASE("ellitrack track writes every output, resumes, and render draws the po
   CHECK(resumed.out.empty());
   CHECK(Slurp(dir.File("out/pose.csv")) == Slurp(dir.File("full/pose.csv")));
 
+  // refine: two passes at once, or one and then --resume to two: the same files.
+  REQUIRE(Run(dir, "refine " + session + " --out " + dir.File("full") + " --passes 2 --quiet").code == 0);
+  REQUIRE(Run(dir, "refine " + session + " --passes 1 --quiet").code == 0);
+  const Result more = Run(dir, "refine " + session + " --passes 2 --resume");
+  INFO("stderr: " << more.err);
+  REQUIRE(more.code == 0);
+  CHECK_THAT(more.out, Contains("refined 2 frames in 2 passes") && Contains("2 frame visits taken from the journal"));
+  CHECK(Slurp(dir.File("out/refined/pose.csv")) == Slurp(dir.File("full/refined/pose.csv")));
+
   const Result render =
       Run(dir, "render " + session + " --pose " + dir.File("full/pose.csv") + " --out " + dir.File("r"));
   REQUIRE(render.code == 0);

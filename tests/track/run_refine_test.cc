@@ -1,6 +1,7 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -113,6 +114,99 @@ TEST_CASE("refine: every frame searched again, kept only when it scores better, 
   none.dir = dir.File("nothing_here");
   CHECK_THROWS_WITH(RunRefine(s, none), Catch::Matchers::Contains("nothing_here/pose.csv") &&
                                             Catch::Matchers::Contains("track the session first"));
+}
+
+TEST_CASE("refine --resume: an interrupted run continues from its journal and ends with the same files") {
+  test_support::TempDir dir;
+  const std::string path = testing::WriteSessionFixture(dir.path(), {.frames = 3, .output = "montage = false\n"});
+  const Session s = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
+  const std::string whole = dir.File("whole"), cut = dir.File("cut");
+  RunOptions track;
+  track.out_dir = whole;
+  track.frames = "0:3";
+  REQUIRE(RunTrack(s, track).frames == 3);
+  fs::create_directories(cut);
+  fs::copy_file(whole + "/pose.csv", cut + "/pose.csv");
+  RefineRunOptions ro;
+  ro.passes = 3;
+  ro.dir = whole;
+  const RefineSummary reference = RunRefine(s, ro);
+  REQUIRE(reference.passes == 3);
+  CHECK(reference.resumed == 0);
+  const auto files = [](const std::string& d) {
+    return std::vector<std::string>{ReadFile(d + "/refined/pose.csv"), ReadFile(d + "/refined/joints.csv"),
+                                    ReadFile(d + "/refined/sensitivity.csv")};
+  };
+
+  // Stopped after the second frame of pass 2: the journal holds 5 frames.
+  ro.dir = cut;
+  std::atomic<bool> stop{false};
+  RefineRunOptions stopped = ro;
+  stopped.stop = &stop;
+  stopped.progress = [&](const RefineProgress& p) { stop = p.pass == 2 && p.done == 2; };
+  const RefineSummary first = RunRefine(s, stopped);
+  REQUIRE(first.interrupted);
+  CHECK(first.passes == 1);
+  const std::string journal = cut + "/refined/journal.jsonl";
+  std::size_t lines = 0;
+  for (char c : ReadFile(journal)) lines += c == '\n' ? 1 : 0;
+  CHECK(lines == 1 + 5);  // header + 3 frames of pass 1 + 2 of pass 2
+
+  SECTION("resumed: the same files as the uninterrupted run, the journal's frames not searched again") {
+    // A line cut short by the interruption is dropped.
+    { std::ofstream(journal, std::ios::app) << "{\"pass\": 2, \"ind"; }
+    RefineRunOptions again = ro;
+    again.resume = true;
+    std::vector<RefineProgress> seen;
+    again.progress = [&](const RefineProgress& p) { seen.push_back(p); };
+    const RefineSummary resumed = RunRefine(s, again);
+    CHECK_FALSE(resumed.interrupted);
+    CHECK(resumed.passes == 3);
+    CHECK(resumed.resumed == 5);
+    CHECK(seen.size() == 4);  // only the frames left: pass 2's last, pass 3's three
+    CHECK(resumed.improved == reference.improved);
+    CHECK(files(cut) == files(whole));
+    const nlohmann::json rj = nlohmann::json::parse(ReadFile(cut + "/refined/summary.json"));
+    CHECK(rj["passes"].size() == 3);
+    // A finished journal resumes to the same files without a search.
+    const RefineSummary idle = RunRefine(s, again);
+    CHECK(idle.resumed == 9);
+    CHECK(files(cut) == files(whole));
+  }
+  SECTION("a journal of another source pose.csv is refused, naming the file and the field") {
+    std::string text = ReadFile(cut + "/pose.csv");  // the last score's last digit changed
+    char& digit = text[text.size() - 2];
+    digit = digit == '1' ? '2' : '1';
+    { std::ofstream(cut + "/pose.csv", std::ios::trunc) << text; }
+    RefineRunOptions again = ro;
+    again.resume = true;
+    CHECK_THROWS_WITH(RunRefine(s, again), Catch::Matchers::Contains("journal.jsonl") &&
+                                               Catch::Matchers::Contains("line 1: source_digest") &&
+                                               Catch::Matchers::Contains("without --resume"));
+  }
+  SECTION("a malformed entry is refused, naming its line") {
+    std::string text = ReadFile(journal);
+    const std::size_t second = text.find('\n') + 1;
+    text.replace(second, text.find('\n', second) - second, "{\"pass\": 1, \"index\": 0, \"pose\": [1, 2]}");
+    { std::ofstream(journal, std::ios::trunc) << text; }
+    RefineRunOptions again = ro;
+    again.resume = true;
+    CHECK_THROWS_WITH(RunRefine(s, again),
+                      Catch::Matchers::Contains("journal.jsonl: line 2") && Catch::Matchers::Contains("malformed"));
+  }
+  SECTION("without a journal: a warning, and the whole refinement") {
+    fs::remove(journal);
+    RefineRunOptions again = ro;
+    again.resume = true;
+    std::vector<std::string> warnings;
+    again.warn = [&](const std::string& w) { warnings.push_back(w); };
+    const RefineSummary fresh = RunRefine(s, again);
+    CHECK(fresh.resumed == 0);
+    CHECK(fresh.passes == 3);
+    REQUIRE(warnings.size() == 1);
+    CHECK_THAT(warnings[0], Catch::Matchers::Contains("no journal"));
+    CHECK(files(cut) == files(whole));
+  }
 }
 
 }  // namespace

@@ -1,0 +1,70 @@
+// The refinement's journal, DIR/refined/journal.jsonl (JSON Lines): what an
+// interrupted `ellitrack refine` needs to continue (--resume) and end with
+// the same files as a run that was not interrupted.
+//
+// Line 1 is the header: the run's identity (an object of the inputs that
+// decide the results: the source pose.csv's digest, the schedule, ...; the
+// caller chooses the keys). Every further line is one frame of one pass, in
+// the order the run visits them (pass 1 frame 0, 1, ..., pass 2 frame 0, ...),
+// appended and flushed when the frame is done:
+//   {"pass": p (1-based), "index": i (row of pose.csv, 0-based),
+//    "pose": [DoF values, metres / degrees, body/model.h layout],
+//    "sensitivity": [values, sensitivity.h layout; empty when not computed],
+//    "record": {the frame's summary.json record: frame, searched, score, ...}}
+// Doubles are written with 17 significant digits, so they read back exactly.
+#pragma once
+
+#include <cstddef>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace ellitrack::track {
+
+struct JournalEntry {
+  int pass = 0;   // 1-based
+  int index = 0;  // 0-based row of the source pose.csv
+  std::vector<double> pose;
+  std::vector<double> sensitivity;
+  nlohmann::json record;  // an object
+  // From record (read by Resume; Append writes the record as given).
+  double score = 0.0;
+  bool improved = false;
+};
+
+class RefineJournal {
+ public:
+  // A new journal at `path` holding `header` (an object); replaces any file there.
+  static RefineJournal Create(const std::string& path, const nlohmann::json& header);
+
+  // The journal at `path`, to continue. Its header must equal `header` key by
+  // key (InputError "<path>: line 1: <key>: ..." otherwise), its entries
+  // follow each other in visiting order with `dof_count` pose values (else
+  // InputError naming the line). A last line cut short (an interrupted
+  // write) is dropped. The file is rewritten with what was read, ready to
+  // append. The file must exist (InputError otherwise).
+  static RefineJournal Resume(const std::string& path, const nlohmann::json& header, std::size_t dof_count);
+
+  // Entries read by Resume, in order (none for Create).
+  const std::vector<JournalEntry>& entries() const { return entries_; }
+
+  // Appends one entry and flushes it to the file.
+  void Append(const JournalEntry& entry);
+
+  const std::string& path() const { return path_; }
+
+ private:
+  RefineJournal(std::string path, std::vector<JournalEntry> entries);
+
+  std::string path_;
+  std::vector<JournalEntry> entries_;
+  std::ofstream out_;
+};
+
+// FNV-1a (64 bit) of the file's bytes, as 16 hex digits: identifies a
+// source file in a journal header. Throws InputError when unreadable.
+std::string FileDigest(const std::string& path);
+
+}  // namespace ellitrack::track
