@@ -19,6 +19,19 @@ std::vector<double> Objective::Evaluate(std::span<const body::Pose> poses, std::
   return out;
 }
 
+double PosePrior::Cost(const body::Pose& pose, int level) const {
+  if (centre.size() != pose.dof.size() || weight.size() != pose.dof.size())
+    throw InvalidArgument("pose prior: " + std::to_string(centre.size()) + " centre and " +
+                          std::to_string(weight.size()) + " weight values for a pose of " +
+                          std::to_string(pose.dof.size()) + " DoF");
+  double sum = 0.0;
+  for (std::size_t d = 0; d < centre.size(); ++d) {
+    const double e = pose.dof[d] - centre[d];
+    sum += weight[d] * e * e;
+  }
+  return std::ldexp(sum, -2 * level);
+}
+
 EngineObjective::EngineObjective(engine::Engine& engine, const body::BodyModel& model, const ScoreOptions& options)
     : Objective(model), engine_(engine), options_(options) {}
 
@@ -58,6 +71,7 @@ std::vector<double> EngineObjective::DoEvaluate(std::span<const body::Pose> pose
       out[c] += engine::Total(s, options_.weights);
       if (!options_.weights.background) out[c] -= options_.uncovered_cost * static_cast<double>(s.mask_pixels);
     }
+    if (options_.prior) out[c] += options_.prior->Cost(poses[c], level);
   }
   return out;
 }

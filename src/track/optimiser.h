@@ -32,12 +32,25 @@ namespace ellitrack::track {
 // uncovered_cost * mask_pixels: this is the background term with a constant
 // stand-in for |background - target|. A covered pixel then pays off when it
 // matches better than uncovered_cost. 0 gives the paper's plain mask score.
+// A quadratic pull towards a pose, added to every candidate's score (the
+// refinement's smoothness term, RefineOptions::smoothness): at level 0,
+// sum over DoF d of weight[d] * (pose[d] - centre[d])^2 in score units
+// (centre in metres / degrees, weight in score units per m^2 / deg^2); at
+// level l it is scaled by 4^-l, as the pixel count is, so it weighs the same
+// against the images at every pyramid level.
+struct PosePrior {
+  std::vector<double> centre;  // size DofCount
+  std::vector<double> weight;  // size DofCount, >= 0
+  double Cost(const body::Pose& pose, int level = 0) const;
+};
+
 struct ScoreOptions {
   engine::ScoreWeights weights;  // weights.background needs images with backgrounds
   double uncovered_cost = 0.5;   // per mask pixel; used only when weights.background is false
   // Score batches incrementally against the search's current pose (engine
   // Batch::incremental: bit-identical scores, only the changed tiles ray-cast).
   bool incremental = true;
+  std::optional<PosePrior> prior;  // none by default
 };
 
 // Scores batches of poses; counts what it scores. The optimisers see only

@@ -28,6 +28,15 @@ Schedule RefineSchedule(const Schedule& schedule, int first_round) {
   return out;
 }
 
+PosePrior SmoothnessPrior(const body::BodyModel& model, const body::Pose& centre, double smoothness) {
+  if (static_cast<int>(centre.dof.size()) != model.DofCount())
+    throw InvalidArgument("refine: a pose has " + std::to_string(centre.dof.size()) + " DoF; the model has " +
+                          std::to_string(model.DofCount()));
+  PosePrior prior{centre.dof, std::vector<double>(centre.dof.size(), smoothness)};
+  for (int d = 0; d < 3; ++d) prior.weight[static_cast<std::size_t>(d)] = smoothness * 1e4;  // root_x/y/z, m
+  return prior;
+}
+
 RefinedFrame RefineFrame(engine::Engine& engine, const body::BodyModel& model, const Schedule& schedule,
                          const body::Pose& start, const body::Pose& previous, const TrackOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -35,7 +44,8 @@ RefinedFrame RefineFrame(engine::Engine& engine, const body::BodyModel& model, c
   TrackOptions search = options;
   search.sensitivity.reset();  // once, below, at the estimate kept
   out.result = TrackFrame(engine, model, schedule, start, search);
-  // The previous estimate's frame score, as TrackFrame scores its result.
+  // The previous estimate's frame score, as TrackFrame scores its result
+  // (with the prior, when there is one: the two are compared on it).
   EngineObjective objective(engine, model, options.score);
   const std::uint64_t all_segments = schedule.RenderedSegments(schedule.rounds.size(), 0);
   const body::Pose kept[] = {body::ClampToLimits(model, previous)};
@@ -46,10 +56,20 @@ RefinedFrame RefineFrame(engine::Engine& engine, const body::BodyModel& model, c
     r.pose = kept[0];
     r.score = out.previous_score;
   }
+  // Reported scores and the sensitivity are the images' alone.
+  ScoreOptions images_only = options.score;
+  images_only.prior.reset();
+  EngineObjective image_objective(engine, model, images_only);
+  if (options.score.prior) {
+    const body::Pose now[] = {r.pose};
+    out.previous_score = image_objective.Evaluate(kept, all_segments, 0, &kept[0])[0];
+    r.score = out.improved ? image_objective.Evaluate(now, all_segments, 0, &now[0])[0] : out.previous_score;
+  }
   if (options.sensitivity)
-    r.sensitivity = DofSensitivity(objective, r.pose, r.score, all_segments, 0, schedule.FreeDofs(), *options.sensitivity);
-  out.result.evaluations += objective.evaluations();
-  out.result.score_calls += objective.calls();
+    r.sensitivity =
+        DofSensitivity(image_objective, r.pose, r.score, all_segments, 0, schedule.FreeDofs(), *options.sensitivity);
+  out.result.evaluations += objective.evaluations() + image_objective.evaluations();
+  out.result.score_calls += objective.calls() + image_objective.calls();
   out.result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -30,6 +30,12 @@ struct RefineOptions {
   // The schedule's rounds from this index on; the first of them also runs
   // the stages' joint scans (TrackFrame: round 0), at its level (1/2 by default).
   int first_round = 1;
+  // Weight of the pull of a frame with both neighbours towards their mean
+  // (its start): PosePrior with weight `smoothness` per deg^2 on angles and
+  // per cm^2 on positions, in full-resolution score units. It penalises the
+  // estimate's second difference in time (acceleration), so DoF the images
+  // hardly see follow their neighbours instead of wandering. 0: none.
+  double smoothness = 0.0;
 };
 
 // Start of each frame in one pass: frames with both neighbours in the
@@ -49,6 +55,11 @@ struct RefinedFrame {
   bool improved = false;   // the new search's frame score beat previous's
   double previous_score = 0.0;
 };
+
+// RefineOptions::smoothness as a PosePrior centred on `centre`: `smoothness`
+// per deg^2 on the rotational DoF, smoothness * 1e4 per m^2 (per cm^2) on
+// root_x/y/z.
+PosePrior SmoothnessPrior(const body::BodyModel& model, const body::Pose& centre, double smoothness);
 
 // One frame of a pass: TrackFrame from `start` with `schedule`, and the
 // frame score of `previous` (level 0, every scheduled segment: the score of

@@ -105,8 +105,10 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
                                  {"model_digest", FileDigest(s.model_file)},
                                  {"schedule", s.schedule_text},
                                  {"first_round", s.refine.first_round},
+                           {"smoothness", s.refine.smoothness},
                                  {"prediction_space", s.prediction.space == PredictionSpace::kRotations ? "rotations" : "angles"},
-                                 {"skip_unchanged", options.skip_unchanged}};
+                                 {"skip_unchanged", options.skip_unchanged},
+                                 {"smoothness", s.refine.smoothness}};
   const bool resume = options.resume && fs::exists(journal_path);
   if (options.resume && !resume) Warn(options.warn, {journal_path + ": no journal to resume; refining from the first pass"});
   if (!resume)
@@ -124,6 +126,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
                           {{"source", source},
                            {"passes", passes},
                            {"first_round", s.refine.first_round},
+                           {"smoothness", s.refine.smoothness},
                            {"schedule", s.schedule_text}}},
                          {"device", summary.device},
                          {"passes", nlohmann::json::array()}};
@@ -173,7 +176,11 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
         std::size_t later = i + 1;  // the next frame searched: read ahead
         while (later < poses.size() && !search[later]) ++later;
         engine.engine->SetImages(prefetch.Get(frames[i], later < poses.size() ? frames[later] : -1));
-        r = RefineFrame(*engine.engine, s.model, schedule, starts[i], poses[i], track);
+        TrackOptions frame_track = track;
+        if (s.refine.smoothness > 0 && i > 0 && i + 1 < poses.size() && frames[i - 1] + 1 == frames[i] &&
+            frames[i + 1] == frames[i] + 1)  // between two neighbours: pulled towards their mean, its start
+          frame_track.score.prior = SmoothnessPrior(s.model, starts[i], s.refine.smoothness);
+        r = RefineFrame(*engine.engine, s.model, schedule, starts[i], poses[i], frame_track);
       }
       next[i] = r.result.pose;
       next_scores[i] = r.result.score;

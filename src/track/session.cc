@@ -82,7 +82,8 @@ void ParsePrediction(const Fields& f, Session& s) {
 
 // After the schedule: first_round must be one of its rounds.
 void ParseRefine(const Fields& f, Session& s) {
-  f.CheckKeys({"passes", "first_round"});
+  f.CheckKeys({"passes", "first_round", "smoothness"});
+  s.refine.smoothness = f.NonNegative("smoothness", s.refine.smoothness);
   if (const auto passes = f.Integer("passes")) {
     if (*passes < 0) f.Fail("passes", "must be >= 0");
     s.refine.passes = *passes;

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "body/kinematics.h"
+#include "core/error.h"
 #include "analytic_objective.h"
 #include "synthetic_sequence.h"
 
@@ -139,6 +140,39 @@ TEST_CASE("engine objective: sum over views of Total, minus the uncovered cost p
     }
     CHECK(objective.calls() == 1);
     CHECK(objective.evaluations() == 2);
+  }
+}
+
+TEST_CASE("pose prior: a weighted squared distance, scaled by 4^-level, added to the engine objective's scores") {
+  const body::BodyModel& model = AdultModel();
+  body::Pose centre = body::ZeroPose(model), p = centre;
+  PosePrior prior{centre.dof, std::vector<double>(centre.dof.size(), 0.0)};
+  prior.weight[0] = 2.0;  // root_x
+  prior.weight[10] = 0.5;
+  p.dof[0] = 0.5;
+  p.dof[10] = -4.0;
+  p.dof[20] = 100.0;  // weight 0: free
+  CHECK(prior.Cost(p) == 2.0 * 0.25 + 0.5 * 16.0);
+  CHECK(prior.Cost(p, 1) == prior.Cost(p) / 4);
+  CHECK(prior.Cost(p, 2) == prior.Cost(p) / 16);
+  CHECK(prior.Cost(centre) == 0.0);
+  CHECK_THROWS_AS(prior.Cost(body::Pose{{1.0}}), InvalidArgument);
+
+  const testing::SyntheticSequence seq = testing::MakeSequence(1, 64, 48);
+  engine::CpuEngine cpu;
+  cpu.SetScene(seq.views, seq.lighting);
+  cpu.SetImages(seq.Images(0));
+  const body::Pose poses[] = {seq.truth[0], testing::PerturbedStart(model)};
+  ScoreOptions plain;
+  ScoreOptions pulled = plain;
+  pulled.prior = PosePrior{seq.truth[0].dof, std::vector<double>(centre.dof.size(), 3.0)};
+  EngineObjective a(cpu, model, plain), b(cpu, model, pulled);
+  for (int level : {0, 1}) {
+    const std::vector<double> without = a.Evaluate(poses, ~std::uint64_t{0}, level);
+    const std::vector<double> with = b.Evaluate(poses, ~std::uint64_t{0}, level);
+    CHECK(with[0] == without[0]);  // at the centre
+    CHECK(with[1] == Approx(without[1] + pulled.prior->Cost(poses[1], level)).epsilon(1e-12));
+    CHECK(pulled.prior->Cost(poses[1], level) > 0);
   }
 }
 

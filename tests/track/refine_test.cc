@@ -1,5 +1,6 @@
 #include "track/refine.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <catch2/catch.hpp>
@@ -101,6 +102,43 @@ TEST_CASE("refine frame: the same start ends at the same pose (what lets a pass 
   CHECK(a.result.pose.dof == b.result.pose.dof);
   CHECK(a.result.score == b.result.score);
   CHECK(a.result.evaluations == b.result.evaluations);
+}
+
+TEST_CASE("refine frame with a smoothness prior: held near its centre, scores reported without it") {
+  const body::BodyModel& model = AdultModel();
+  RefineScene t;
+  const body::Pose truth = t.seq.truth[0], off = testing::PerturbedStart(model);
+  const PosePrior weak = SmoothnessPrior(model, off, 1.0);
+  CHECK(weak.weight[At("root_x")] == 1e4);  // per m^2: 1 per cm^2
+  CHECK(weak.weight[At("root_twist")] == 1.0);
+  CHECK(weak.weight[At("l_knee_flexion")] == 1.0);
+  CHECK(weak.centre == off.dof);
+  CHECK_THROWS_AS(SmoothnessPrior(model, body::Pose{{1.0}}, 1.0), InvalidArgument);
+
+  // Started at the perturbed pose, which is also the prior's centre, and a
+  // prior far stronger than the images: the search stays there; without
+  // it, it leaves (the other test case's search reaches the truth).
+  TrackOptions pulled = t.options;
+  pulled.score.prior = SmoothnessPrior(model, off, 1e6);
+  const RefinedFrame held = RefineFrame(t.cpu, model, t.schedule, off, truth, pulled);
+  const RefinedFrame free = RefineFrame(t.cpu, model, t.schedule, off, truth, t.options);
+  double moved_held = 0, moved_free = 0;
+  for (std::size_t d = 0; d < off.dof.size(); ++d) {
+    moved_held = std::max(moved_held, std::abs(held.result.pose.dof[d] - off.dof[d]));
+    moved_free = std::max(moved_free, std::abs(free.result.pose.dof[d] - off.dof[d]));
+  }
+  // With the prior, the truth (the previous estimate) costs more than the
+  // search's end near the centre, so the search's end is kept.
+  CHECK(held.improved);
+  CHECK(moved_held < 0.01);
+  CHECK(moved_free > 1.0);
+  // The scores reported are the images' alone: the kept pose's and the previous estimate's.
+  EngineObjective images(t.cpu, model, t.options.score);
+  const std::uint64_t all = t.schedule.RenderedSegments(t.schedule.rounds.size(), 0);
+  const body::Pose kept[] = {held.result.pose}, previous[] = {truth};
+  CHECK(held.result.score == images.Evaluate(kept, all, 0)[0]);
+  CHECK(held.previous_score == images.Evaluate(previous, all, 0)[0]);
+  CHECK(held.previous_score < held.result.score);  // the images alone prefer the truth
 }
 
 }  // namespace

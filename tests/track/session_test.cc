@@ -65,6 +65,7 @@ TEST_CASE("a minimal session gets every default, paths relative to the session f
   CHECK(s.output.sensitivity);
   CHECK(s.refine.passes == 6);
   CHECK(s.refine.first_round == 1);
+  CHECK(s.refine.smoothness == 0.0);
   CHECK(s.schedule_text == FormatSchedule(DefaultSchedule(s.model), s.model));
 }
 
@@ -118,12 +119,14 @@ TEST_CASE("session errors are one line naming the file and the key") {
   CHECK_THAT(ParseError(kMinimal + "[output]\nfolder = 3\n"), Contains("output.folder: expected a string"));
   CHECK_THAT(ParseError(kMinimal + "[output]\nsensitivity = 1\n"), Contains("output.sensitivity"));
   {  // [refine]: given, and the default first round of a one-round schedule
-    const Session r = Parse(kMinimal + "[refine]\npasses = 3\nfirst_round = 0\n");
+    const Session r = Parse(kMinimal + "[refine]\npasses = 3\nfirst_round = 0\nsmoothness = 0.25\n");
     CHECK(r.refine.passes == 3);
+    CHECK(r.refine.smoothness == 0.25);
     CHECK(r.refine.first_round == 0);
     CHECK(Parse(kMinimal + "[[track.round]]\nlevel = 0\n").refine.first_round == 0);
   }
   CHECK_THAT(ParseError(kMinimal + "[refine]\npasses = -1\n"), Contains("refine.passes: must be >= 0"));
+  CHECK_THAT(ParseError(kMinimal + "[refine]\nsmoothness = -1\n"), Contains("refine.smoothness"));
   CHECK_THAT(ParseError(kMinimal + "[refine]\nfirst_round = 3\n"), Contains("refine.first_round: must be a round"));
   CHECK_THAT(ParseError(kMinimal + "[refine]\npass = 1\n"), Contains("refine.pass"));
   CHECK_THAT(ParseError(std::string("fps = \"fast\"\n") + kMinimal), Contains("session.toml: fps: expected a number"));
