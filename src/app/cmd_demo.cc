@@ -44,6 +44,7 @@ struct DemoArgs {
   std::string out, motion = "half_twisting_somersault", scene, frames = ":", device;
   double scale = 1.0, noise = 2.0, blur = 0.5;
   int passes = -1;  // refinement passes; < 0: the session's default
+  std::vector<double> smoothness;  // one refinement per value; empty: the session's default
   bool quiet = false;
 };
 
@@ -125,13 +126,16 @@ void Run(const DemoArgs& a) {
   track::RefineRunOptions rr;
   rr.dir = ro.out_dir;
   rr.passes = a.passes;
+  rr.smoothness = a.smoothness;
   rr.device = a.device;
   rr.warn = PrintWarning;
   if (show) rr.progress = PrintRefineProgress;
   const int passes = a.passes >= 0 ? a.passes : session.refine.passes;
+  const std::size_t refinements = a.smoothness.empty() ? session.refine.smoothness.size() : a.smoothness.size();
   if (!a.quiet && passes > 0)
-    std::printf("demo: refining (%d passes, each frame searched again from its neighbours' mean) -> %s/refined\n",
-                passes, ro.out_dir.c_str());
+    std::printf("demo: refining (%zu refinement(s) of %d passes, each frame searched again from its neighbours' mean; "
+                "per frame the lowest image score) -> %s/refined\n",
+                refinements, passes, ro.out_dir.c_str());
   const track::RefineSummary refined = track::RunRefine(session, rr);
   for (const std::string& m : refined.validation_messages) PrintWarning("Vulkan validation: " + m);
 
@@ -151,7 +155,8 @@ void Run(const DemoArgs& a) {
   j["poses"] = eval::ToJson(final_result.poses);
   j["joints"] = eval::ToJson(final_result.joints);
   if (!final_result.orientations.segments.empty()) j["orientations"] = eval::ToJson(final_result.orientations);
-  j["refine_passes"] = refined.passes;
+  j["refine_passes"] = refinements > 0 ? refined.passes / static_cast<int>(refinements) : 0;  // per refinement
+  j["refinements"] = refinements;
   j["forward"] = {{"poses", eval::ToJson(forward.poses)}, {"joints", eval::ToJson(forward.joints)}};
   j["seconds_per_frame"] = track_s;  // tracking alone, as before the refinement
   j["total_seconds_per_frame"] = track_s + refine_s;
@@ -212,6 +217,10 @@ void AddDemoCommand(CLI::App& app) {
   cmd->add_option("--blur", args->blur, "Gaussian blur sigma, pixels (default 0.5)");
   cmd->add_option("--passes", args->passes, "Refinement passes (default: the session's refine.passes; 0: none)")
       ->check(CLI::Range(0, 100));
+  cmd->add_option("--smoothness", args->smoothness,
+                  "Refinements' smoothness weights, comma-separated (default: the session's refine.smoothness)")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--device", args->device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
   cmd->add_flag("--quiet", args->quiet, "Only errors; the figures are in DIR/comparison.json");
   cmd->callback([args] { Run(*args); });

@@ -4,8 +4,8 @@
 // (track/run.h). Progress (frames done, fields/s, ETA) goes to stderr when it
 // is a terminal; --quiet silences it and the closing line. SIGINT / SIGTERM
 // stop after the current frame with the outputs closed (exit code 130).
-// `ellitrack refine SESSION.toml [--out DIR] [--passes N] [--device NAME]
-//  [--resume] [--quiet]`: the temporal refinement of a track's results into
+// `ellitrack refine SESSION.toml [--out DIR] [--passes N] [--smoothness A,B,..]
+//  [--device NAME] [--resume] [--quiet]`: the temporal refinement of a track's results into
 // DIR/refined/ (track/run.h RunRefine); after a stop, --resume continues
 // from the journal.
 #include <signal.h>
@@ -152,6 +152,10 @@ void AddRefineCommand(CLI::App& app) {
   cmd->add_option("--out", args->run.dir, "The track's output folder (default: the session's output.folder)");
   cmd->add_option("--passes", args->run.passes, "Passes over the sequence (default: the session's refine.passes)")
       ->check(CLI::Range(0, 100));
+  cmd->add_option("--smoothness", args->run.smoothness,
+                  "Refinements' smoothness weights, comma-separated (default: the session's refine.smoothness)")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--device", args->run.device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
   cmd->add_flag("--resume", args->run.resume, "Continue an interrupted refinement (DIR/refined/journal.jsonl)");
   cmd->add_flag("--quiet", args->quiet, "No progress, no closing line");

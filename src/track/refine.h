@@ -30,12 +30,18 @@ struct RefineOptions {
   // The schedule's rounds from this index on; the first of them also runs
   // the stages' joint scans (TrackFrame: round 0), at its level (1/2 by default).
   int first_round = 1;
-  // Weight of the pull of a frame with both neighbours towards their mean
-  // (its start): PosePrior with weight `smoothness` per deg^2 on angles and
-  // per cm^2 on positions, in full-resolution score units. It penalises the
-  // estimate's second difference in time (acceleration), so DoF the images
-  // hardly see follow their neighbours instead of wandering. 0: none.
-  double smoothness = 0.0;
+  // One refinement per value, each from the forward track with `passes`
+  // passes; with several, each frame keeps the estimate of the one whose
+  // image score is lowest. A value is the weight of the pull of a frame with
+  // both neighbours towards their mean (its start): PosePrior with weight
+  // `smoothness` per deg^2 on angles and per cm^2 on positions, in
+  // full-resolution score units. It penalises the estimate's second
+  // difference in time (acceleration), so DoF the images hardly see follow
+  // their neighbours instead of wandering. 0: none.
+  // Default: four (session 6: over three noise draws of the demo motions the
+  // pick beat the single unsmoothed refinement's joint-centre RMS in 9 of 9
+  // runs, at four times the time).
+  std::vector<double> smoothness = {0.0, 0.03, 0.1, 1.0};
 };
 
 // Start of each frame in one pass: frames with both neighbours in the

@@ -36,7 +36,8 @@ std::vector<double> ValuesFrom(const nlohmann::json& a) {
 }
 
 nlohmann::json ToJson(const JournalEntry& e) {
-  return {{"pass", e.pass},
+  return {{"variant", e.variant},
+          {"pass", e.pass},
           {"index", e.index},
           {"pose", Values(e.pose)},
           {"sensitivity", Values(e.sensitivity)},
@@ -60,6 +61,7 @@ JournalEntry ParseEntry(const nlohmann::json& j, const std::string& path, std::s
   const std::string where = "line " + std::to_string(line);
   try {
     JournalEntry e;
+    e.variant = j.at("variant").get<int>();
     e.pass = j.at("pass").get<int>();
     e.index = j.at("index").get<int>();
     e.pose = ValuesFrom(j.at("pose"));

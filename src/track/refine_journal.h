@@ -5,9 +5,11 @@
 // Line 1 is the header: the run's identity (an object of the inputs that
 // decide the results: the source pose.csv's digest, the schedule, ...; the
 // caller chooses the keys). Every further line is one frame of one pass, in
-// the order the run visits them (pass 1 frame 0, 1, ..., pass 2 frame 0, ...),
-// appended and flushed when the frame is done:
-//   {"pass": p (1-based), "index": i (row of pose.csv, 0-based),
+// the order the run visits them (refinement 0's pass 1 frame 0, 1, ..., its
+// pass 2 frame 0, ..., then refinement 1's passes, ...), appended and
+// flushed when the frame is done:
+//   {"variant": k (0-based: the k-th refinement, RefineOptions::smoothness),
+//    "pass": p (1-based), "index": i (row of pose.csv, 0-based),
 //    "pose": [DoF values, metres / degrees, body/model.h layout],
 //    "sensitivity": [values, sensitivity.h layout; empty when not computed],
 //    "record": {the frame's summary.json record: frame, searched, score, ...}}
@@ -24,7 +26,8 @@
 namespace ellitrack::track {
 
 struct JournalEntry {
-  int pass = 0;   // 1-based
+  int variant = 0;  // 0-based: which refinement (RefineOptions::smoothness value)
+  int pass = 0;   // 1-based, within the refinement
   int index = 0;  // 0-based row of the source pose.csv
   std::vector<double> pose;
   std::vector<double> sensitivity;

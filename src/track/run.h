@@ -72,7 +72,8 @@ struct RefineProgress {
 
 struct RefineRunOptions {
   std::string dir;     // the track's output folder (its pose.csv); empty: session.output.folder
-  int passes = -1;     // < 0: session.refine.passes
+  int passes = -1;     // < 0: session.refine.passes (per refinement)
+  std::vector<double> smoothness;  // empty: session.refine.smoothness (one refinement per value)
   std::string device;  // as RunOptions::device
   std::function<void(const std::string&)> warn;         // may be empty
   std::function<void(const RefineProgress&)> progress;  // after every frame of every pass; may be empty
@@ -93,12 +94,13 @@ struct RefineRunOptions {
 struct RefineSummary {
   std::string out_dir;        // DIR/refined
   int frames = 0;             // rows of pose.csv refined
-  int passes = 0;             // passes completed and written
-  std::vector<int> improved;  // per completed pass: frames whose estimate changed
+  int passes = 0;             // passes completed and written, over all refinements
+  std::vector<int> improved;  // per completed pass (all refinements in turn): frames whose estimate changed
   std::string device;
   double wall_s = 0;
   bool interrupted = false;
   int resumed = 0;            // frames of passes taken from the journal instead of searched
+  std::vector<int> picked;    // per row: the refinement (index in refine.smoothness) whose estimate the files hold
   std::vector<std::string> validation_messages;
 };
 

@@ -1,4 +1,5 @@
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -55,6 +56,22 @@ void ReplaceFile(const std::string& path, WriteFn write) {
   if (ec) throw InputError(path, "", "cannot replace the file: " + ec.message());
 }
 
+// One refinement's estimates per row of pose.csv.
+struct Estimates {
+  std::vector<body::Pose> poses;
+  std::vector<double> scores;  // the images' frame scores, once a pass has run
+  std::vector<std::vector<double>> sensitivity;
+};
+
+// Per row, the index in `runs` of the lowest-scoring estimate (ties: the first).
+std::vector<int> PickLowest(const std::vector<const Estimates*>& runs) {
+  std::vector<int> pick(runs.empty() ? 0 : runs[0]->poses.size(), 0);
+  for (std::size_t i = 0; i < pick.size(); ++i)
+    for (std::size_t k = 1; k < runs.size(); ++k)
+      if (runs[k]->scores[i] < runs[static_cast<std::size_t>(pick[i])]->scores[i]) pick[i] = static_cast<int>(k);
+  return pick;
+}
+
 }  // namespace
 
 RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
@@ -70,12 +87,16 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   if (passes > 0 && s.schedule.rounds.empty())
     throw InputError(s.file, "track.round", "the schedule has no rounds to refine with");
   const Schedule schedule = passes > 0 ? RefineSchedule(s.schedule, s.refine.first_round) : s.schedule;
+  const std::vector<double>& variants = options.smoothness.empty() ? s.refine.smoothness : options.smoothness;
+  if (variants.empty()) throw InputError(s.file, "refine.smoothness", "needs at least one value");
+  for (double v : variants)
+    if (!(v >= 0) || !std::isfinite(v)) throw InvalidArgument("refine: smoothness values must be finite and >= 0");
 
   SessionInputs in(s);
   Warn(options.warn, in.warnings());
   std::vector<int> frames;
   std::vector<double> times;
-  std::vector<body::Pose> poses;
+  Estimates initial;
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
     const io::PoseRow& row = table.rows[i];
     if (row.frame < 0 || row.frame >= in.frame_count())
@@ -84,11 +105,14 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
                                                                        std::to_string(in.frame_count()) + " frames");
     frames.push_back(row.frame);
     times.push_back(row.time);
-    poses.push_back(body::ClampToLimits(s.model, body::Pose{row.dof}));
+    initial.poses.push_back(body::ClampToLimits(s.model, body::Pose{row.dof}));
   }
+  const std::size_t rows = initial.poses.size();
+  initial.scores.assign(rows, 0.0);
+  initial.sensitivity.assign(rows, {});
   RefineSummary summary;
   summary.out_dir = (fs::path(dir) / "refined").string();
-  summary.frames = static_cast<int>(poses.size());
+  summary.frames = static_cast<int>(rows);
   EngineHolder engine = MakeEngine(options.device);
   engine.engine->SetScene(in.views(), SessionLighting(s, in.cameras()));
   summary.device = engine.engine->name();
@@ -101,14 +125,14 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   // What decides the results (a resumed run must match it).
   const nlohmann::json header = {{"journal", 1},
                                  {"source_digest", FileDigest(source)},
-                                 {"rows", poses.size()},
+                                 {"rows", rows},
                                  {"model_digest", FileDigest(s.model_file)},
                                  {"schedule", s.schedule_text},
                                  {"first_round", s.refine.first_round},
-                           {"smoothness", s.refine.smoothness},
+                                 {"passes", passes},
+                                 {"smoothness", variants},
                                  {"prediction_space", s.prediction.space == PredictionSpace::kRotations ? "rotations" : "angles"},
-                                 {"skip_unchanged", options.skip_unchanged},
-                                 {"smoothness", s.refine.smoothness}};
+                                 {"skip_unchanged", options.skip_unchanged}};
   const bool resume = options.resume && fs::exists(journal_path);
   if (options.resume && !resume) Warn(options.warn, {journal_path + ": no journal to resume; refining from the first pass"});
   if (!resume)
@@ -116,7 +140,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
       std::error_code ignored;
       fs::remove(out / name, ignored);
     }
-  RefineJournal journal = resume ? RefineJournal::Resume(journal_path, header, poses.empty() ? 0 : poses[0].dof.size())
+  RefineJournal journal = resume ? RefineJournal::Resume(journal_path, header, rows ? initial.poses[0].dof.size() : 0)
                                  : RefineJournal::Create(journal_path, header);
   std::size_t replayed = 0;  // journal entries used so far
   TrackOptions track;
@@ -126,110 +150,133 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
                           {{"source", source},
                            {"passes", passes},
                            {"first_round", s.refine.first_round},
-                           {"smoothness", s.refine.smoothness},
+                           {"smoothness", variants},
                            {"schedule", s.schedule_text}}},
                          {"device", summary.device},
                          {"passes", nlohmann::json::array()}};
-  std::vector<double> scores(poses.size(), 0.0);  // of the estimates in `poses`, once a pass has run
-  std::vector<std::vector<double>> sensitivity(poses.size());
-  // The last pass's starts. A frame whose start is the same again (neither
-  // neighbour's estimate changed; for the first and last frame, its own) is
-  // not searched: the search is deterministic, so it would end where it
-  // ended last time, which its estimate already is or beats.
-  std::vector<body::Pose> previous_starts;
-  for (int pass = 1; pass <= passes; ++pass) {
-    if (options.stop && options.stop->load()) {
-      summary.interrupted = true;
-      break;
-    }
-    const std::vector<body::Pose> starts = PassStarts(s.model, frames, poses, s.prediction.space);
-    std::vector<bool> search(poses.size(), true);
-    if (options.skip_unchanged)
-      for (std::size_t i = 0; i < previous_starts.size(); ++i) search[i] = starts[i].dof != previous_starts[i].dof;
-    std::vector<body::Pose> next(poses.size());
-    std::vector<double> next_scores(poses.size());
-    nlohmann::json per_frame = nlohmann::json::array();
-    int improved = 0;
-    FramePrefetcher prefetch(in, frames.empty() ? 0 : frames.back() + 1);
-    for (std::size_t i = 0; i < poses.size(); ++i) {
-      if (replayed < journal.entries().size()) {  // done before the interruption
-        const JournalEntry& e = journal.entries()[replayed];
-        if (e.pass != pass || e.index != static_cast<int>(i))
-          throw InputError(journal_path, "line " + std::to_string(replayed + 2),
-                           "pass " + std::to_string(e.pass) + " row " + std::to_string(e.index) + " where pass " +
-                               std::to_string(pass) + " row " + std::to_string(i) + " was expected");
-        next[i] = body::Pose{e.pose};
-        next_scores[i] = e.score;
-        sensitivity[i] = e.sensitivity;
-        improved += e.improved ? 1 : 0;
-        per_frame.push_back(e.record);
-        ++replayed;
-        ++summary.resumed;
-        continue;
-      }
-      // Skipped: the estimate and its sensitivity stay, as a search would leave them.
-      RefinedFrame r;
-      r.result.pose = poses[i];
-      r.result.score = r.previous_score = scores[i];
-      r.result.sensitivity = sensitivity[i];
-      if (search[i]) {
-        std::size_t later = i + 1;  // the next frame searched: read ahead
-        while (later < poses.size() && !search[later]) ++later;
-        engine.engine->SetImages(prefetch.Get(frames[i], later < poses.size() ? frames[later] : -1));
-        TrackOptions frame_track = track;
-        if (s.refine.smoothness > 0 && i > 0 && i + 1 < poses.size() && frames[i - 1] + 1 == frames[i] &&
-            frames[i + 1] == frames[i] + 1)  // between two neighbours: pulled towards their mean, its start
-          frame_track.score.prior = SmoothnessPrior(s.model, starts[i], s.refine.smoothness);
-        r = RefineFrame(*engine.engine, s.model, schedule, starts[i], poses[i], frame_track);
-      }
-      next[i] = r.result.pose;
-      next_scores[i] = r.result.score;
-      sensitivity[i] = r.result.sensitivity;
-      improved += r.improved ? 1 : 0;
-      const nlohmann::json record = {{"frame", frames[i]},
-                                     {"searched", static_cast<bool>(search[i])},
-                                     {"previous_score", r.previous_score},
-                                     {"score", r.result.score},
-                                     {"improved", r.improved},
-                                     {"evaluations", r.result.evaluations},
-                                     {"wall_s", r.result.wall_s}};
-      journal.Append({pass, static_cast<int>(i), r.result.pose.dof, r.result.sensitivity, record});
-      per_frame.push_back(record);
-      if (options.progress)
-        options.progress({pass, passes, static_cast<int>(i) + 1, static_cast<int>(poses.size()), SecondsSince(start_time)});
-      if (options.stop && options.stop->load() && i + 1 < poses.size()) {  // a finished pass is still written
-        summary.interrupted = true;
-        break;
-      }
-    }
-    if (summary.interrupted) break;
-    previous_starts = starts;
-    poses = std::move(next);
-    scores = std::move(next_scores);
-    // The pass's results, each file replaced whole; summary.json last (it
-    // names the passes the other files hold).
+
+  // The files: per row the lowest-scoring estimate of the finished
+  // refinements and the current one; each file replaced whole, summary.json
+  // last (it names the passes the other files hold).
+  std::vector<Estimates> finished;
+  auto write_files = [&](const Estimates& current) {
+    std::vector<const Estimates*> runs;
+    for (const Estimates& e : finished) runs.push_back(&e);
+    runs.push_back(&current);
+    summary.picked = PickLowest(runs);
+    auto at = [&](std::size_t i) -> const Estimates& { return *runs[static_cast<std::size_t>(summary.picked[i])]; };
     ReplaceFile((out / "pose.csv").string(), [&](const std::string& path) {
       io::PoseCsvWriter w(path, body::DofNames(s.model));
-      for (std::size_t i = 0; i < poses.size(); ++i) w.Write(frames[i], times[i], poses[i].dof, scores[i]);
+      for (std::size_t i = 0; i < rows; ++i) w.Write(frames[i], times[i], at(i).poses[i].dof, at(i).scores[i]);
     });
     ReplaceFile((out / "joints.csv").string(), [&](const std::string& path) {
       io::JointsCsvWriter w(path, body::PointNames(s.model));
-      for (std::size_t i = 0; i < poses.size(); ++i) w.Write(frames[i], times[i], body::JointCentres(s.model, poses[i]));
+      for (std::size_t i = 0; i < rows; ++i)
+        w.Write(frames[i], times[i], body::JointCentres(s.model, at(i).poses[i]));
     });
     if (s.output.sensitivity)
       ReplaceFile((out / "sensitivity.csv").string(), [&](const std::string& path) {
         io::FrameCsvWriter w(path, SensitivityColumns(s.model), io::FrameCsvWriter::Mode::kCreate);
-        for (std::size_t i = 0; i < poses.size(); ++i) w.Write(frames[i], times[i], sensitivity[i]);
+        for (std::size_t i = 0; i < rows; ++i) w.Write(frames[i], times[i], at(i).sensitivity[i]);
       });
-    json["passes"].push_back({{"pass", pass}, {"improved", improved}, {"frames", per_frame}});
+    json["picked"] = summary.picked;
     ReplaceFile((out / "summary.json").string(), [&](const std::string& path) {
       std::ofstream f(path);
       f << json.dump(2) << "\n";
       f.close();
       if (!f) throw InputError(path, "", "cannot write file");
     });
-    summary.improved.push_back(improved);
-    ++summary.passes;
+  };
+
+  const int total_passes = passes * static_cast<int>(variants.size());
+  for (std::size_t v = 0; v < variants.size() && !summary.interrupted; ++v) {
+    const double smoothness = variants[v];
+    Estimates cur = initial;
+    // The last pass's starts. A frame whose start is the same again (neither
+    // neighbour's estimate changed; for the first and last frame, its own) is
+    // not searched: the search is deterministic, so it would end where it
+    // ended last time, which its estimate already is or beats.
+    std::vector<body::Pose> previous_starts;
+    for (int pass = 1; pass <= passes; ++pass) {
+      if (options.stop && options.stop->load()) {
+        summary.interrupted = true;
+        break;
+      }
+      const int pass_number = static_cast<int>(v) * passes + pass;  // over all refinements, 1-based
+      const std::vector<body::Pose> starts = PassStarts(s.model, frames, cur.poses, s.prediction.space);
+      std::vector<bool> search(rows, true);
+      if (options.skip_unchanged)
+        for (std::size_t i = 0; i < previous_starts.size(); ++i) search[i] = starts[i].dof != previous_starts[i].dof;
+      Estimates next = cur;
+      nlohmann::json per_frame = nlohmann::json::array();
+      int improved = 0;
+      FramePrefetcher prefetch(in, frames.empty() ? 0 : frames.back() + 1);
+      for (std::size_t i = 0; i < rows; ++i) {
+        if (replayed < journal.entries().size()) {  // done before the interruption
+          const JournalEntry& e = journal.entries()[replayed];
+          if (e.variant != static_cast<int>(v) || e.pass != pass || e.index != static_cast<int>(i))
+            throw InputError(journal_path, "line " + std::to_string(replayed + 2),
+                             "refinement " + std::to_string(e.variant) + " pass " + std::to_string(e.pass) + " row " +
+                                 std::to_string(e.index) + " where refinement " + std::to_string(v) + " pass " +
+                                 std::to_string(pass) + " row " + std::to_string(i) + " was expected");
+          next.poses[i] = body::Pose{e.pose};
+          next.scores[i] = e.score;
+          next.sensitivity[i] = e.sensitivity;
+          improved += e.improved ? 1 : 0;
+          per_frame.push_back(e.record);
+          ++replayed;
+          ++summary.resumed;
+          continue;
+        }
+        // Skipped: the estimate and its sensitivity stay, as a search would leave them.
+        RefinedFrame r;
+        r.result.pose = cur.poses[i];
+        r.result.score = r.previous_score = cur.scores[i];
+        r.result.sensitivity = cur.sensitivity[i];
+        if (search[i]) {
+          std::size_t later = i + 1;  // the next frame searched: read ahead
+          while (later < rows && !search[later]) ++later;
+          engine.engine->SetImages(prefetch.Get(frames[i], later < rows ? frames[later] : -1));
+          TrackOptions frame_track = track;
+          if (smoothness > 0 && i > 0 && i + 1 < rows && frames[i - 1] + 1 == frames[i] &&
+              frames[i + 1] == frames[i] + 1)  // between two neighbours: pulled towards their mean, its start
+            frame_track.score.prior = SmoothnessPrior(s.model, starts[i], smoothness);
+          r = RefineFrame(*engine.engine, s.model, schedule, starts[i], cur.poses[i], frame_track);
+        }
+        next.poses[i] = r.result.pose;
+        next.scores[i] = r.result.score;
+        next.sensitivity[i] = r.result.sensitivity;
+        improved += r.improved ? 1 : 0;
+        const nlohmann::json record = {{"frame", frames[i]},
+                                       {"searched", static_cast<bool>(search[i])},
+                                       {"previous_score", r.previous_score},
+                                       {"score", r.result.score},
+                                       {"improved", r.improved},
+                                       {"evaluations", r.result.evaluations},
+                                       {"wall_s", r.result.wall_s}};
+        journal.Append({static_cast<int>(v), pass, static_cast<int>(i), r.result.pose.dof, r.result.sensitivity, record});
+        per_frame.push_back(record);
+        if (options.progress)
+          options.progress({pass_number, total_passes, static_cast<int>(i) + 1, static_cast<int>(rows),
+                            SecondsSince(start_time)});
+        if (options.stop && options.stop->load() && i + 1 < rows) {  // a finished pass is still written
+          summary.interrupted = true;
+          break;
+        }
+      }
+      if (summary.interrupted) break;
+      previous_starts = starts;
+      cur = std::move(next);
+      json["passes"].push_back({{"pass", pass_number},
+                                {"refinement", v},
+                                {"smoothness", smoothness},
+                                {"improved", improved},
+                                {"frames", per_frame}});
+      write_files(cur);
+      summary.improved.push_back(improved);
+      ++summary.passes;
+    }
+    if (!summary.interrupted && passes > 0) finished.push_back(std::move(cur));
   }
   if (engine.context) summary.validation_messages = engine.context->TakeValidationMessages();
   summary.wall_s = SecondsSince(start_time);

@@ -1,5 +1,6 @@
 #include "track/session.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -83,7 +84,11 @@ void ParsePrediction(const Fields& f, Session& s) {
 // After the schedule: first_round must be one of its rounds.
 void ParseRefine(const Fields& f, Session& s) {
   f.CheckKeys({"passes", "first_round", "smoothness"});
-  s.refine.smoothness = f.NonNegative("smoothness", s.refine.smoothness);
+  if (const auto values = f.Numbers("smoothness")) {
+    for (double v : *values)
+      if (!(v >= 0) || !std::isfinite(v)) f.Fail("smoothness", "values must be finite and >= 0");
+    s.refine.smoothness = *values;
+  }
   if (const auto passes = f.Integer("passes")) {
     if (*passes < 0) f.Fail("passes", "must be >= 0");
     s.refine.passes = *passes;

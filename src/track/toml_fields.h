@@ -68,6 +68,20 @@ class Fields {
     }
     return out;
   }
+  // A number or an array of numbers.
+  std::optional<std::vector<double>> Numbers(const std::string& key) const {
+    const toml::node* n = t_.get(key);
+    if (!n) return std::nullopt;
+    if (n->is_number()) return std::vector<double>{*n->value<double>()};
+    const toml::array* a = n->as_array();
+    if (!a || a->empty()) Fail(key, "expected a number or a non-empty array of numbers");
+    std::vector<double> out;
+    for (const toml::node& e : *a) {
+      if (!e.is_number()) Fail(key, "expected a number or a non-empty array of numbers");
+      out.push_back(*e.value<double>());
+    }
+    return out;
+  }
   const toml::array* Tables(const std::string& key) const {
     const toml::node* n = t_.get(key);
     if (!n) return nullptr;

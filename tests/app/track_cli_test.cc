@@ -43,13 +43,21 @@ TEST_CASE("ellitrack track writes every output, resumes, and render draws the po
   CHECK(resumed.out.empty());
   CHECK(Slurp(dir.File("out/pose.csv")) == Slurp(dir.File("full/pose.csv")));
 
-  // refine: two passes at once, or one and then --resume to two: the same files.
-  REQUIRE(Run(dir, "refine " + session + " --out " + dir.File("full") + " --passes 2 --quiet").code == 0);
-  REQUIRE(Run(dir, "refine " + session + " --passes 1 --quiet").code == 0);
-  const Result more = Run(dir, "refine " + session + " --passes 2 --resume");
+  // refine (two refinements of two passes: 8 frame visits), its journal cut
+  // to 5 of them as an interruption leaves it, then --resume: the same files.
+  const std::string refine = "refine " + session + " --passes 2 --smoothness 0,0.1";
+  REQUIRE(Run(dir, refine + " --out " + dir.File("full") + " --quiet").code == 0);
+  REQUIRE(Run(dir, refine + " --quiet").code == 0);
+  const std::string journal = dir.File("out/refined/journal.jsonl");
+  std::string text = Slurp(journal);
+  std::size_t end = 0;
+  for (int line = 0; line < 6; ++line) end = text.find('\n', end) + 1;  // the header and 5 entries
+  { std::ofstream(journal, std::ios::trunc) << text.substr(0, end); }
+  fs::remove(dir.File("out/refined/pose.csv"));
+  const Result more = Run(dir, refine + " --resume");
   INFO("stderr: " << more.err);
   REQUIRE(more.code == 0);
-  CHECK_THAT(more.out, Contains("refined 2 frames in 2 passes") && Contains("2 frame visits taken from the journal"));
+  CHECK_THAT(more.out, Contains("refined 2 frames in 4 passes") && Contains("5 frame visits taken from the journal"));
   CHECK(Slurp(dir.File("out/refined/pose.csv")) == Slurp(dir.File("full/refined/pose.csv")));
 
   const Result render =

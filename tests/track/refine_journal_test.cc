@@ -25,8 +25,8 @@ TEST_CASE("refine journal: entries read back exactly, NaN and infinities include
   const std::string path = dir.File("journal.jsonl");
   const nlohmann::json header = {{"journal", 1}, {"rows", 2}, {"schedule", "a\nb"}};
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  const JournalEntry a{1, 0, {0.1, 1.0 / 3.0, -2.5e-17}, {nan, inf, -inf, 7.0}, {{"score", -123.456789012345678}, {"improved", true}}};
-  const JournalEntry b{1, 1, {4.0, 5.0, 6.0}, {}, {{"score", 2.0}, {"improved", false}}};
+  const JournalEntry a{0, 1, 0, {0.1, 1.0 / 3.0, -2.5e-17}, {nan, inf, -inf, 7.0}, {{"score", -123.456789012345678}, {"improved", true}}};
+  const JournalEntry b{1, 1, 1, {4.0, 5.0, 6.0}, {}, {{"score", 2.0}, {"improved", false}}};
   {
     RefineJournal j = RefineJournal::Create(path, header);
     CHECK(j.entries().empty());
@@ -36,8 +36,10 @@ TEST_CASE("refine journal: entries read back exactly, NaN and infinities include
   const RefineJournal r = RefineJournal::Resume(path, header, 3);
   REQUIRE(r.entries().size() == 2);
   const JournalEntry& e = r.entries()[0];
+  CHECK(e.variant == 0);
   CHECK(e.pass == 1);
   CHECK(e.index == 0);
+  CHECK(r.entries()[1].variant == 1);
   CHECK(e.pose == a.pose);  // bit for bit
   REQUIRE(e.sensitivity.size() == 4);
   CHECK(std::isnan(e.sensitivity[0]));
@@ -54,7 +56,7 @@ TEST_CASE("refine journal: a cut-short last line is dropped, the rest is checked
   test_support::TempDir dir;
   const std::string path = dir.File("journal.jsonl");
   const nlohmann::json header = {{"journal", 1}, {"source_digest", "00ff"}};
-  const JournalEntry a{1, 0, {1.0, 2.0}, {}, {{"score", 1.0}, {"improved", false}}};
+  const JournalEntry a{0, 1, 0, {1.0, 2.0}, {}, {{"score", 1.0}, {"improved", false}}};
   { RefineJournal::Create(path, header).Append(a); }
   const std::string whole = Slurp(path);
   { std::ofstream(path, std::ios::app) << "{\"pass\": 1, \"in"; }

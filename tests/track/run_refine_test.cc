@@ -33,6 +33,7 @@ TEST_CASE("refine: every frame searched again, kept only when it scores better, 
   RefineRunOptions ro;
   ro.dir = three;
   ro.passes = 2;
+  ro.smoothness = {0.0};  // one refinement
   std::vector<RefineProgress> seen;
   ro.progress = [&](const RefineProgress& p) { seen.push_back(p); };
   const RefineSummary rs = RunRefine(s, ro);
@@ -116,6 +117,54 @@ TEST_CASE("refine: every frame searched again, kept only when it scores better, 
                                             Catch::Matchers::Contains("track the session first"));
 }
 
+TEST_CASE("refine with several smoothness values: per frame the lowest image score of the refinements") {
+  test_support::TempDir dir;
+  const std::string path = testing::WriteSessionFixture(dir.path(), {.frames = 3, .output = "montage = false\n"});
+  const Session s = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
+  RunOptions track;
+  track.out_dir = dir.File("t");
+  track.frames = "0:3";
+  REQUIRE(RunTrack(s, track).frames == 3);
+  // Each refinement alone, then both: the pick must take each frame from the lower-scoring one.
+  const std::vector<std::vector<double>> sets = {{0.0}, {300.0}, {0.0, 300.0}};
+  std::vector<io::PoseTable> results;
+  RefineSummary both;
+  const std::string dirs[] = {dir.File("r0"), dir.File("r1"), dir.File("r2")};
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    const std::string& d = dirs[k];
+    fs::create_directories(d);
+    fs::copy_file(dir.File("t/pose.csv"), d + "/pose.csv");
+    RefineRunOptions ro;
+    ro.dir = d;
+    ro.passes = 2;
+    ro.smoothness = sets[k];
+    const RefineSummary r = RunRefine(s, ro);
+    CHECK(r.passes == 2 * static_cast<int>(sets[k].size()));
+    results.push_back(io::ReadPoseCsv(d + "/refined/pose.csv"));
+    if (k == 2) both = r;
+  }
+  REQUIRE(both.picked.size() == 3);
+  for (std::size_t f = 0; f < 3; ++f) {
+    INFO("frame " << f);
+    const int want = results[1].rows[f].score < results[0].rows[f].score ? 1 : 0;
+    CHECK(both.picked[f] == want);
+    CHECK(results[2].rows[f].dof == results[static_cast<std::size_t>(want)].rows[f].dof);
+    CHECK(results[2].rows[f].score == results[static_cast<std::size_t>(want)].rows[f].score);
+  }
+  // The strong pull changed the middle frame's estimate (else the pick tests nothing).
+  CHECK(results[1].rows[1].dof != results[0].rows[1].dof);
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(dir.File("r2/refined/summary.json")));
+  REQUIRE(j["passes"].size() == 4);
+  CHECK(j["passes"][2]["refinement"].get<int>() == 1);
+  CHECK(j["passes"][2]["smoothness"].get<double>() == 300.0);
+  CHECK(j["picked"].get<std::vector<int>>() == both.picked);
+  CHECK(j["settings"]["smoothness"].get<std::vector<double>>() == sets[2]);
+  RefineRunOptions bad;
+  bad.dir = dir.File("r2");
+  bad.smoothness = {-1.0};
+  CHECK_THROWS_AS(RunRefine(s, bad), InvalidArgument);
+}
+
 TEST_CASE("refine --resume: an interrupted run continues from its journal and ends with the same files") {
   test_support::TempDir dir;
   const std::string path = testing::WriteSessionFixture(dir.path(), {.frames = 3, .output = "montage = false\n"});
@@ -128,58 +177,64 @@ TEST_CASE("refine --resume: an interrupted run continues from its journal and en
   fs::create_directories(cut);
   fs::copy_file(whole + "/pose.csv", cut + "/pose.csv");
   RefineRunOptions ro;
-  ro.passes = 3;
+  ro.passes = 2;
+  ro.smoothness = {0.0, 0.1};  // two refinements of two passes: 12 frame visits
   ro.dir = whole;
   const RefineSummary reference = RunRefine(s, ro);
-  REQUIRE(reference.passes == 3);
+  REQUIRE(reference.passes == 4);
   CHECK(reference.resumed == 0);
   const auto files = [](const std::string& d) {
     return std::vector<std::string>{ReadFile(d + "/refined/pose.csv"), ReadFile(d + "/refined/joints.csv"),
                                     ReadFile(d + "/refined/sensitivity.csv")};
   };
 
-  // Stopped after the second frame of pass 2: the journal holds 5 frames.
+  // Stopped after the second frame of the second refinement's first pass: the journal holds 8 frames.
   ro.dir = cut;
   std::atomic<bool> stop{false};
   RefineRunOptions stopped = ro;
   stopped.stop = &stop;
-  stopped.progress = [&](const RefineProgress& p) { stop = p.pass == 2 && p.done == 2; };
+  stopped.progress = [&](const RefineProgress& p) { stop = p.pass == 3 && p.done == 2; };
   const RefineSummary first = RunRefine(s, stopped);
   REQUIRE(first.interrupted);
-  CHECK(first.passes == 1);
+  CHECK(first.passes == 2);
   const std::string journal = cut + "/refined/journal.jsonl";
   std::size_t lines = 0;
   for (char c : ReadFile(journal)) lines += c == '\n' ? 1 : 0;
-  CHECK(lines == 1 + 5);  // header + 3 frames of pass 1 + 2 of pass 2
+  CHECK(lines == 1 + 8);
 
   SECTION("resumed: the same files as the uninterrupted run, the journal's frames not searched again") {
     // A line cut short by the interruption is dropped.
-    { std::ofstream(journal, std::ios::app) << "{\"pass\": 2, \"ind"; }
+    { std::ofstream(journal, std::ios::app) << "{\"variant\": 1, \"pass\": 1, \"ind"; }
     RefineRunOptions again = ro;
     again.resume = true;
     std::vector<RefineProgress> seen;
     again.progress = [&](const RefineProgress& p) { seen.push_back(p); };
     const RefineSummary resumed = RunRefine(s, again);
     CHECK_FALSE(resumed.interrupted);
-    CHECK(resumed.passes == 3);
-    CHECK(resumed.resumed == 5);
-    CHECK(seen.size() == 4);  // only the frames left: pass 2's last, pass 3's three
+    CHECK(resumed.passes == 4);
+    CHECK(resumed.resumed == 8);
+    CHECK(seen.size() == 4);  // only the frames left: pass 3's last, pass 4's three
     CHECK(resumed.improved == reference.improved);
+    CHECK(resumed.picked == reference.picked);
     CHECK(files(cut) == files(whole));
     const nlohmann::json rj = nlohmann::json::parse(ReadFile(cut + "/refined/summary.json"));
-    CHECK(rj["passes"].size() == 3);
+    CHECK(rj["passes"].size() == 4);
     // A finished journal resumes to the same files without a search.
     const RefineSummary idle = RunRefine(s, again);
-    CHECK(idle.resumed == 9);
+    CHECK(idle.resumed == 12);
     CHECK(files(cut) == files(whole));
   }
-  SECTION("a journal of another source pose.csv is refused, naming the file and the field") {
+  SECTION("a journal of another source pose.csv, or of other passes, is refused, naming the file and the field") {
+    RefineRunOptions again = ro;
+    again.resume = true;
+    again.passes = 3;
+    CHECK_THROWS_WITH(RunRefine(s, again),
+                      Catch::Matchers::Contains("journal.jsonl: line 1: passes") && Catch::Matchers::Contains("without --resume"));
     std::string text = ReadFile(cut + "/pose.csv");  // the last score's last digit changed
     char& digit = text[text.size() - 2];
     digit = digit == '1' ? '2' : '1';
     { std::ofstream(cut + "/pose.csv", std::ios::trunc) << text; }
-    RefineRunOptions again = ro;
-    again.resume = true;
+    again.passes = 2;
     CHECK_THROWS_WITH(RunRefine(s, again), Catch::Matchers::Contains("journal.jsonl") &&
                                                Catch::Matchers::Contains("line 1: source_digest") &&
                                                Catch::Matchers::Contains("without --resume"));
@@ -187,12 +242,23 @@ TEST_CASE("refine --resume: an interrupted run continues from its journal and en
   SECTION("a malformed entry is refused, naming its line") {
     std::string text = ReadFile(journal);
     const std::size_t second = text.find('\n') + 1;
-    text.replace(second, text.find('\n', second) - second, "{\"pass\": 1, \"index\": 0, \"pose\": [1, 2]}");
+    text.replace(second, text.find('\n', second) - second, "{\"variant\": 0, \"pass\": 1, \"index\": 0, \"pose\": [1, 2]}");
     { std::ofstream(journal, std::ios::trunc) << text; }
     RefineRunOptions again = ro;
     again.resume = true;
     CHECK_THROWS_WITH(RunRefine(s, again),
                       Catch::Matchers::Contains("journal.jsonl: line 2") && Catch::Matchers::Contains("malformed"));
+  }
+  SECTION("entries out of order are refused, naming the line") {
+    std::string text = ReadFile(journal);
+    const std::size_t second = text.find('\n') + 1, third = text.find('\n', second) + 1;
+    const std::string line2 = text.substr(second, third - second);
+    text.erase(second, third - second);  // row 0 of pass 1 missing: row 1 comes first
+    { std::ofstream(journal, std::ios::trunc) << text << line2; }
+    RefineRunOptions again = ro;
+    again.resume = true;
+    CHECK_THROWS_WITH(RunRefine(s, again), Catch::Matchers::Contains("journal.jsonl: line 2") &&
+                                               Catch::Matchers::Contains("row 0 was expected"));
   }
   SECTION("without a journal: a warning, and the whole refinement") {
     fs::remove(journal);
@@ -202,7 +268,7 @@ TEST_CASE("refine --resume: an interrupted run continues from its journal and en
     again.warn = [&](const std::string& w) { warnings.push_back(w); };
     const RefineSummary fresh = RunRefine(s, again);
     CHECK(fresh.resumed == 0);
-    CHECK(fresh.passes == 3);
+    CHECK(fresh.passes == 4);
     REQUIRE(warnings.size() == 1);
     CHECK_THAT(warnings[0], Catch::Matchers::Contains("no journal"));
     CHECK(files(cut) == files(whole));

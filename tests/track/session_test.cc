@@ -65,7 +65,7 @@ TEST_CASE("a minimal session gets every default, paths relative to the session f
   CHECK(s.output.sensitivity);
   CHECK(s.refine.passes == 6);
   CHECK(s.refine.first_round == 1);
-  CHECK(s.refine.smoothness == 0.0);
+  CHECK(s.refine.smoothness == (std::vector<double>{0.0, 0.03, 0.1, 1.0}));
   CHECK(s.schedule_text == FormatSchedule(DefaultSchedule(s.model), s.model));
 }
 
@@ -121,12 +121,15 @@ TEST_CASE("session errors are one line naming the file and the key") {
   {  // [refine]: given, and the default first round of a one-round schedule
     const Session r = Parse(kMinimal + "[refine]\npasses = 3\nfirst_round = 0\nsmoothness = 0.25\n");
     CHECK(r.refine.passes == 3);
-    CHECK(r.refine.smoothness == 0.25);
+    CHECK(r.refine.smoothness == std::vector<double>{0.25});
+    CHECK(Parse(kMinimal + "[refine]\nsmoothness = [0, 0.03]\n").refine.smoothness == std::vector<double>{0.0, 0.03});
     CHECK(r.refine.first_round == 0);
     CHECK(Parse(kMinimal + "[[track.round]]\nlevel = 0\n").refine.first_round == 0);
   }
   CHECK_THAT(ParseError(kMinimal + "[refine]\npasses = -1\n"), Contains("refine.passes: must be >= 0"));
-  CHECK_THAT(ParseError(kMinimal + "[refine]\nsmoothness = -1\n"), Contains("refine.smoothness"));
+  CHECK_THAT(ParseError(kMinimal + "[refine]\nsmoothness = -1\n"), Contains("refine.smoothness: values must be"));
+  CHECK_THAT(ParseError(kMinimal + "[refine]\nsmoothness = []\n"), Contains("refine.smoothness: expected a number"));
+  CHECK_THAT(ParseError(kMinimal + "[refine]\nsmoothness = [0, \"a\"]\n"), Contains("refine.smoothness: expected"));
   CHECK_THAT(ParseError(kMinimal + "[refine]\nfirst_round = 3\n"), Contains("refine.first_round: must be a round"));
   CHECK_THAT(ParseError(kMinimal + "[refine]\npass = 1\n"), Contains("refine.pass"));
   CHECK_THAT(ParseError(std::string("fps = \"fast\"\n") + kMinimal), Contains("session.toml: fps: expected a number"));
