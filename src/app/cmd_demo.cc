@@ -220,7 +220,7 @@ void AddDemoCommand(CLI::App& app) {
   cmd->add_option("--smoothness", args->smoothness,
                   "Refinements' smoothness weights, comma-separated (default: the session's refine.smoothness)")
       ->delimiter(',')
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, 1e9));
   cmd->add_option("--device", args->device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
   cmd->add_flag("--quiet", args->quiet, "Only errors; the figures are in DIR/comparison.json");
   cmd->callback([args] { Run(*args); });

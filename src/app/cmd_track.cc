@@ -155,7 +155,7 @@ void AddRefineCommand(CLI::App& app) {
   cmd->add_option("--smoothness", args->run.smoothness,
                   "Refinements' smoothness weights, comma-separated (default: the session's refine.smoothness)")
       ->delimiter(',')
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, 1e9));
   cmd->add_option("--device", args->run.device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
   cmd->add_flag("--resume", args->run.resume, "Continue an interrupted refinement (DIR/refined/journal.jsonl)");
   cmd->add_flag("--quiet", args->quiet, "No progress, no closing line");

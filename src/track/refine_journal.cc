@@ -68,7 +68,8 @@ JournalEntry ParseEntry(const nlohmann::json& j, const std::string& path, std::s
     e.sensitivity = ValuesFrom(j.at("sensitivity"));
     e.record = j.at("record");
     if (!e.record.is_object()) throw InputError(path, where + ": record", "must be an object");
-    e.score = e.record.at("score").get<double>();
+    const nlohmann::json& score = e.record.at("score");  // NaN is written as null
+    e.score = score.is_null() ? std::numeric_limits<double>::quiet_NaN() : score.get<double>();
     e.improved = e.record.at("improved").get<bool>();
     if (e.pose.size() != dof_count)
       throw InputError(path, where + ": pose",
@@ -112,6 +113,11 @@ RefineJournal RefineJournal::Resume(const std::string& path, const nlohmann::jso
   } catch (const nlohmann::json::exception&) {
     throw InputError(path, "line 1", "malformed header: refine without --resume to start again");
   }
+  if (!stored.is_object() || !stored.contains("journal") || stored["journal"] != kJournalFormat)
+    throw InputError(path, "line 1: journal",
+                     "format " + (stored.is_object() && stored.contains("journal") ? stored["journal"].dump() : "unknown") +
+                         ", this ellitrack reads format " + std::to_string(kJournalFormat) +
+                         " only: refine without --resume to start again");
   for (const auto& [key, value] : header.items())
     if (!stored.contains(key) || stored[key] != value)
       throw InputError(path, "line 1: " + key,

@@ -13,7 +13,9 @@
 //    "pose": [DoF values, metres / degrees, body/model.h layout],
 //    "sensitivity": [values, sensitivity.h layout; empty when not computed],
 //    "record": {the frame's summary.json record: frame, searched, score, ...}}
-// Doubles are written with 17 significant digits, so they read back exactly.
+// Doubles are written in their shortest exact form, so they read back
+// exactly; NaN and infinities in pose and sensitivity as "nan", "inf",
+// "-inf", a record's NaN score as null (read back as NaN).
 #pragma once
 
 #include <cstddef>
@@ -24,6 +26,9 @@
 #include <nlohmann/json.hpp>
 
 namespace ellitrack::track {
+
+// The format written in the header's "journal" key; Resume refuses others.
+inline constexpr int kJournalFormat = 2;
 
 struct JournalEntry {
   int variant = 0;  // 0-based: which refinement (RefineOptions::smoothness value)
@@ -42,8 +47,9 @@ class RefineJournal {
   // A new journal at `path` holding `header` (an object); replaces any file there.
   static RefineJournal Create(const std::string& path, const nlohmann::json& header);
 
-  // The journal at `path`, to continue. Its header must equal `header` key by
-  // key (InputError "<path>: line 1: <key>: ..." otherwise), its entries
+  // The journal at `path`, to continue. Its format must be kJournalFormat
+  // and its header equal `header` key by key (InputError "<path>: line 1:
+  // <key>: ..." otherwise), its entries
   // follow each other in visiting order with `dof_count` pose values (else
   // InputError naming the line). A last line cut short (an interrupted
   // write) is dropped. The file is rewritten with what was read, ready to

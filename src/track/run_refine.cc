@@ -63,12 +63,15 @@ struct Estimates {
   std::vector<std::vector<double>> sensitivity;
 };
 
-// Per row, the index in `runs` of the lowest-scoring estimate (ties: the first).
+// Per row, the index in `runs` of the lowest-scoring estimate (ties: the
+// first; a NaN score loses to any other).
 std::vector<int> PickLowest(const std::vector<const Estimates*>& runs) {
   std::vector<int> pick(runs.empty() ? 0 : runs[0]->poses.size(), 0);
   for (std::size_t i = 0; i < pick.size(); ++i)
-    for (std::size_t k = 1; k < runs.size(); ++k)
-      if (runs[k]->scores[i] < runs[static_cast<std::size_t>(pick[i])]->scores[i]) pick[i] = static_cast<int>(k);
+    for (std::size_t k = 1; k < runs.size(); ++k) {
+      const double best = runs[static_cast<std::size_t>(pick[i])]->scores[i], score = runs[k]->scores[i];
+      if (score < best || (std::isnan(best) && !std::isnan(score))) pick[i] = static_cast<int>(k);  // NaN: worst
+    }
   return pick;
 }
 
@@ -123,7 +126,13 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   fs::create_directories(out);
   const std::string journal_path = (out / "journal.jsonl").string();
   // What decides the results (a resumed run must match it).
-  const nlohmann::json header = {{"journal", 1},
+  const nlohmann::json header = {{"journal", kJournalFormat},
+                                 {"score",
+                                  {{"rgb", s.score.weights.rgb},
+                                   {"norm", s.score.weights.norm},
+                                   {"background", s.score.weights.background},
+                                   {"uncovered_cost", s.score.uncovered_cost}}},
+                                 {"sensitivity", s.output.sensitivity},
                                  {"source_digest", FileDigest(source)},
                                  {"rows", rows},
                                  {"model_digest", FileDigest(s.model_file)},
@@ -278,6 +287,9 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
     }
     if (!summary.interrupted && passes > 0) finished.push_back(std::move(cur));
   }
+  if (!summary.interrupted && replayed < journal.entries().size())
+    throw InputError(journal_path, "line " + std::to_string(replayed + 2),
+                     "entries beyond this refinement's passes: refine without --resume to start again");
   if (engine.context) summary.validation_messages = engine.context->TakeValidationMessages();
   summary.wall_s = SecondsSince(start_time);
   return summary;

@@ -72,14 +72,17 @@ class Fields {
   std::optional<std::vector<double>> Numbers(const std::string& key) const {
     const toml::node* n = t_.get(key);
     if (!n) return std::nullopt;
-    if (n->is_number()) return std::vector<double>{*n->value<double>()};
+    const char* what = "expected a number or a non-empty array of numbers";
+    auto number = [&](const toml::node& e) {
+      const std::optional<double> v = e.value<double>();
+      if (!v || !e.is_number()) Fail(key, what);
+      return *v;
+    };
+    if (n->is_number()) return std::vector<double>{number(*n)};
     const toml::array* a = n->as_array();
-    if (!a || a->empty()) Fail(key, "expected a number or a non-empty array of numbers");
+    if (!a || a->empty()) Fail(key, what);
     std::vector<double> out;
-    for (const toml::node& e : *a) {
-      if (!e.is_number()) Fail(key, "expected a number or a non-empty array of numbers");
-      out.push_back(*e.value<double>());
-    }
+    for (const toml::node& e : *a) out.push_back(number(e));
     return out;
   }
   const toml::array* Tables(const std::string& key) const {

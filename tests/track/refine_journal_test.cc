@@ -23,10 +23,10 @@ std::string Slurp(const std::string& path) {
 TEST_CASE("refine journal: entries read back exactly, NaN and infinities included") {
   test_support::TempDir dir;
   const std::string path = dir.File("journal.jsonl");
-  const nlohmann::json header = {{"journal", 1}, {"rows", 2}, {"schedule", "a\nb"}};
+  const nlohmann::json header = {{"journal", kJournalFormat}, {"rows", 2}, {"schedule", "a\nb"}};
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   const JournalEntry a{0, 1, 0, {0.1, 1.0 / 3.0, -2.5e-17}, {nan, inf, -inf, 7.0}, {{"score", -123.456789012345678}, {"improved", true}}};
-  const JournalEntry b{1, 1, 1, {4.0, 5.0, 6.0}, {}, {{"score", 2.0}, {"improved", false}}};
+  const JournalEntry b{1, 1, 1, {4.0, 5.0, 6.0}, {}, {{"score", nan}, {"improved", false}}};
   {
     RefineJournal j = RefineJournal::Create(path, header);
     CHECK(j.entries().empty());
@@ -49,13 +49,14 @@ TEST_CASE("refine journal: entries read back exactly, NaN and infinities include
   CHECK(e.score == -123.456789012345678);
   CHECK(e.improved);
   CHECK_FALSE(r.entries()[1].improved);
+  CHECK(std::isnan(r.entries()[1].score));  // written as null
   CHECK(r.entries()[1].sensitivity.empty());
 }
 
 TEST_CASE("refine journal: a cut-short last line is dropped, the rest is checked") {
   test_support::TempDir dir;
   const std::string path = dir.File("journal.jsonl");
-  const nlohmann::json header = {{"journal", 1}, {"source_digest", "00ff"}};
+  const nlohmann::json header = {{"journal", kJournalFormat}, {"source_digest", "00ff"}};
   const JournalEntry a{0, 1, 0, {1.0, 2.0}, {}, {{"score", 1.0}, {"improved", false}}};
   { RefineJournal::Create(path, header).Append(a); }
   const std::string whole = Slurp(path);
@@ -70,10 +71,19 @@ TEST_CASE("refine journal: a cut-short last line is dropped, the rest is checked
     CHECK(RefineJournal::Resume(path, header, 2).entries().size() == 2);
   }
   SECTION("another header") {
-    const nlohmann::json other = {{"journal", 1}, {"source_digest", "0100"}};
+    const nlohmann::json other = {{"journal", kJournalFormat}, {"source_digest", "0100"}};
     CHECK_THROWS_AS(RefineJournal::Resume(path, other, 2), InputError);
     CHECK_THROWS_WITH(RefineJournal::Resume(path, other, 2),
                       Contains("journal.jsonl: line 1: source_digest") && Contains("\"0100\""));
+  }
+  SECTION("another format (an older ellitrack's journal)") {
+    std::string text = Slurp(path);
+    const std::string key = "\"journal\":" + std::to_string(kJournalFormat);
+    REQUIRE(text.find(key) != std::string::npos);
+    text.replace(text.find(key), key.size(), "\"journal\":1");
+    { std::ofstream(path, std::ios::trunc) << text; }
+    CHECK_THROWS_WITH(RefineJournal::Resume(path, header, 2),
+                      Contains("journal.jsonl: line 1: journal: format 1") && Contains("without --resume"));
   }
   SECTION("a pose of the wrong size") {
     CHECK_THROWS_WITH(RefineJournal::Resume(path, header, 57), Contains("line 2: pose") && Contains("57 DoF"));

@@ -139,6 +139,13 @@ TEST_CASE("refine frame with a smoothness prior: held near its centre, scores re
   CHECK(held.result.score == images.Evaluate(kept, all, 0)[0]);
   CHECK(held.previous_score == images.Evaluate(previous, all, 0)[0]);
   CHECK(held.previous_score < held.result.score);  // the images alone prefer the truth
+  // The sensitivity too is the images' (the prior's curvature would dwarf it).
+  TrackOptions with_sensitivity = pulled;
+  with_sensitivity.sensitivity = SensitivityOptions{};
+  const RefinedFrame sensed = RefineFrame(t.cpu, model, t.schedule, off, truth, with_sensitivity);
+  const std::vector<double> expected = DofSensitivity(images, sensed.result.pose, sensed.result.score, all, 0,
+                                                      t.schedule.FreeDofs(), SensitivityOptions{});
+  CHECK(sensed.result.sensitivity == expected);
 }
 
 }  // namespace

@@ -260,6 +260,16 @@ TEST_CASE("refine --resume: an interrupted run continues from its journal and en
     CHECK_THROWS_WITH(RunRefine(s, again), Catch::Matchers::Contains("journal.jsonl: line 2") &&
                                                Catch::Matchers::Contains("row 0 was expected"));
   }
+  SECTION("entries beyond the run's passes are refused") {
+    RefineRunOptions again = ro;
+    again.resume = true;
+    RunRefine(s, again);  // completes the journal
+    const std::string text = ReadFile(journal);
+    const std::size_t last = text.rfind('\n', text.size() - 2) + 1;
+    { std::ofstream(journal, std::ios::app) << text.substr(last); }  // the last entry twice
+    CHECK_THROWS_WITH(RunRefine(s, again), Catch::Matchers::Contains("journal.jsonl: line 14") &&
+                                               Catch::Matchers::Contains("entries beyond"));
+  }
   SECTION("without a journal: a warning, and the whole refinement") {
     fs::remove(journal);
     RefineRunOptions again = ro;
