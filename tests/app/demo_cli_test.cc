@@ -31,7 +31,9 @@ TEST_CASE("ellitrack demo renders, tracks and compares (reduced: 3 frames, 384x2
   test_support::TempDir dir;
   const std::string out_dir = dir.File("demo");
   std::string out, err;
-  // Two refinement passes (the bounds below were measured with two; the default is 6).
+  // Two refinement passes in each of the default four refinements (the
+  // bounds below were measured so, the same as with session 5's single
+  // refinement; the default is 6 passes).
   const int code = Run(dir, "demo --out " + out_dir + " --scale 0.5 --frames 0:3 --passes 2 --device cpu", out, err);
   INFO(out << err);
   REQUIRE(code == 0);
@@ -44,6 +46,7 @@ TEST_CASE("ellitrack demo renders, tracks and compares (reduced: 3 frames, 384x2
   CHECK_THAT(out, Contains("refined result") && Contains("forward pass alone") && Contains("least determined"));
   const nlohmann::json j = nlohmann::json::parse(Slurp(out_dir + "/comparison.json"));
   CHECK(j["refine_passes"].get<int>() == 2);
+  CHECK(j["refinements"].get<int>() == 4);
   // The refined result is the reported one; the forward pass's is kept beside it.
   CHECK(j["forward"]["joints"]["rms_mm"].get<double>() > 0.0);
   REQUIRE(j["poses"]["frames"].size() == 3);
