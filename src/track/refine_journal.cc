@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "io/summary_json.h"
 
 namespace ellitrack::track {
 
@@ -100,10 +101,12 @@ RefineJournal RefineJournal::Resume(const std::string& path, const nlohmann::jso
   const std::string text = buffer.str();
   // Complete lines only: a last line without its newline was cut short.
   std::vector<std::string> lines;
+  std::size_t complete = 0;  // bytes of the complete lines
   for (std::size_t begin = 0; begin < text.size();) {
     const std::size_t end = text.find('\n', begin);
     if (end == std::string::npos) break;
     lines.push_back(text.substr(begin, end - begin));
+    complete = end + 1;
     begin = end + 1;
   }
   if (lines.empty()) throw InputError(path, "line 1", "no header: refine without --resume to start again");
@@ -134,16 +137,9 @@ RefineJournal RefineJournal::Resume(const std::string& path, const nlohmann::jso
     entries.push_back(ParseEntry(j, path, k + 1, dof_count));
   }
   RefineJournal journal(path, std::move(entries));
-  // Without a cut-short last line: rewritten whole through a temporary file
-  // and a rename (an interruption leaves the old file or the new one), then
-  // appended to.
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out = OpenForWriting(tmp, std::ios::trunc);
-    WriteLine(out, stored, tmp);
-    for (const JournalEntry& e : journal.entries_) WriteLine(out, ToJson(e), tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw InputError(path, "", "cannot replace the refinement journal");
+  // A cut-short last line is cut off (write and rename: an interruption
+  // leaves the old file or the new one) before appending.
+  if (complete < text.size()) io::WriteFileAtomically(path, text.substr(0, complete));
   journal.out_ = OpenForWriting(path, std::ios::app);
   return journal;
 }

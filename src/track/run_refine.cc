@@ -10,6 +10,7 @@
 #include "body/kinematics.h"
 #include "core/error.h"
 #include "io/result_csv.h"
+#include "io/summary_json.h"
 #include "track/refine.h"
 #include "track/refine_journal.h"
 #include "track/run.h"
@@ -189,12 +190,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
         for (std::size_t i = 0; i < rows; ++i) w.Write(frames[i], times[i], at(i).sensitivity[i]);
       });
     json["picked"] = summary.picked;
-    ReplaceFile((out / "summary.json").string(), [&](const std::string& path) {
-      std::ofstream f(path);
-      f << json.dump(2) << "\n";
-      f.close();
-      if (!f) throw InputError(path, "", "cannot write file");
-    });
+    io::WriteFileAtomically((out / "summary.json").string(), json.dump(2) + "\n");
   };
 
   const int total_passes = passes * static_cast<int>(variants.size());
