@@ -193,6 +193,7 @@ FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, con
     const body::Pose round_start = result.pose;
     for (std::size_t k = 0; k < schedule.stages.size(); ++k) {
       const Stage& stage = schedule.stages[k];
+      if (!round.Runs(stage.name)) continue;
       const SearchProblem problem =
           MakeProblem(stage, round, schedule.free, schedule.RenderedSegments(r, k), schedule.max_evaluations);
       if (problem.dofs.empty()) continue;

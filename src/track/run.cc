@@ -319,6 +319,7 @@ int RunRender(const Session& s, const std::string& pose_csv, const std::string& 
   fs::create_directories(out_dir);
   // The poses again, each with the tracker's frame score on these images.
   io::PoseCsvWriter scored((fs::path(out_dir) / "pose.csv").string(), body::DofNames(s.model));
+  io::JointsCsvWriter joints((fs::path(out_dir) / "joints.csv").string(), body::PointNames(s.model));
   EngineObjective objective(*engine.engine, s.model, s.score);
   const std::uint64_t all_segments = s.schedule.RenderedSegments(s.schedule.rounds.size(), 0);
   int drawn = 0;
@@ -328,6 +329,7 @@ int RunRender(const Session& s, const std::string& pose_csv, const std::string& 
         std::make_shared<engine::FrameImages>(in.views(), in.ReadFrame(row.frame), in.backgrounds(), 1));
     const body::Pose pose[] = {body::Pose{row.dof}};
     scored.Write(row.frame, row.time, row.dof, objective.Evaluate(pose, all_segments, 0)[0]);
+    joints.Write(row.frame, row.time, body::JointCentres(s.model, pose[0]));
     const auto renders = RenderPose(*engine.engine, s.model, pose[0]);
     for (std::size_t v = 0; v < renders.size(); ++v) {
       const engine::Render& r = renders[v];

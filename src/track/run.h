@@ -122,7 +122,8 @@ RefineSummary RunRefine(const Session& session, const RefineRunOptions& options)
 
 // Renders the poses of `pose_csv` (rows within `frames`, "" = all) into
 // out_dir/<camera>/<frame>_{model,segment,target}.png, and writes them to
-// out_dir/pose.csv with `score` recomputed: the tracker's frame score on
+// out_dir/pose.csv with `score` recomputed (and out_dir/joints.csv, the poses' joint
+// centres): the tracker's frame score on
 // this session's images (full resolution, every scheduled segment; the
 // same as a track's pose.csv score, so a run can be checked against
 // another pose, e.g. synthetic truth). Returns the number of poses drawn.

@@ -39,7 +39,8 @@ std::vector<int> ResolveList(const body::BodyModel& model, const Fields& f, cons
 
 Round ParseRound(const Fields& f, const Round& fallback) {
   Round r = fallback;
-  f.CheckKeys({"level", "step_scale", "method", "min_step_scale", "shrink", "whole_body"});
+  f.CheckKeys({"level", "step_scale", "method", "min_step_scale", "shrink", "whole_body", "stages"});
+  if (const auto stages = f.Strings("stages")) r.stages = *stages;
   r.whole_body = f.Bool("whole_body").value_or(r.whole_body);
   if (const auto level = f.Number("level")) {
     if (*level != static_cast<int>(*level) || *level < 0 || *level > 2) f.Fail("level", "must be 0, 1 or 2");
@@ -91,6 +92,10 @@ Stage ParseStage(const Fields& f, const body::BodyModel& model) {
 }
 
 }  // namespace
+
+bool Round::Runs(const std::string& stage_name) const {
+  return stages.empty() || std::find(stages.begin(), stages.end(), stage_name) != stages.end();
+}
 
 std::uint64_t Schedule::RenderedSegments(std::size_t round, std::size_t k) const {
   std::uint64_t mask = 0;
@@ -190,6 +195,17 @@ Schedule ParseSchedule(const toml::table& table, const body::BodyModel& model, c
       sched.stages.push_back(std::move(s));
     }
   }
+  // Each round's stage names, checked against the final stage list (the
+  // [[stage]] tables may follow the rounds, or be the default ones).
+  if (const toml::array* rounds = top.Tables("round"))
+    for (std::size_t i = 0; i < rounds->size(); ++i) {
+      const Fields f(*rounds->get(i)->as_table(), file, top.Key("round[" + std::to_string(i) + "]"));
+      const std::vector<std::string>& names = sched.rounds[i].stages;
+      if (f.Strings("stages") && names.empty()) f.Fail("stages", "must name at least one stage (omit the key for all)");
+      for (std::size_t j = 0; j < names.size(); ++j)
+        if (std::none_of(sched.stages.begin(), sched.stages.end(), [&](const Stage& st) { return st.name == names[j]; }))
+          f.Fail("stages[" + std::to_string(j) + "]", "unknown stage '" + names[j] + "'");
+    }
   for (Stage& s : sched.stages) s.dofs = FreeOnly(s.dofs, sched.free);
   return sched;
 }
@@ -211,6 +227,11 @@ std::string FormatSchedule(const Schedule& schedule, const body::BodyModel& mode
                                  {"min_step_scale", r.min_step_scale},
                                  {"shrink", r.shrink},
                                  {"whole_body", r.whole_body}});
+    if (!r.stages.empty()) {
+      toml::array names;
+      for (const std::string& n : r.stages) names.push_back(n);
+      rounds.back().as_table()->insert("stages", names);
+    }
   }
   out.insert("round", rounds);
   toml::array stages;

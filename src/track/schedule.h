@@ -27,6 +27,8 @@
 //   min_step_scale = 0.25 # stop when the step falls below this x the start step
 //   shrink = 0.5          # step factor when no candidate improves
 //   whole_body = true     # every stage renders every segment (see below)
+//   stages = ["body"]     # names of the stages this round runs, in schedule
+//                         # order (default: all of them)
 //   [[stage]]
 //   name = "root"
 //   dofs = ["root"]       # required; DoF names; "root" = the 6 root DoF; a
@@ -99,6 +101,12 @@ struct Round {
   // false: stage k renders the segments of stages 0..k; true: every stage
   // renders every scheduled segment (they have all been fitted once).
   bool whole_body = false;
+  // Names of the stages this round runs (each must name a stage of the
+  // schedule; they run in the schedule's order); empty = every stage. A
+  // stage skipped in round 0 still adds its segments to the later stages'
+  // renders there (RenderedSegments), so the torso-first order is unchanged.
+  std::vector<std::string> stages;
+  bool Runs(const std::string& stage_name) const;
 };
 
 struct Schedule {

@@ -89,6 +89,19 @@ TEST_CASE("a synthetic sequence is tracked from a perturbed start (CPU twin, bac
     CHECK(evals == r.evaluations);
   }
 
+  SECTION("a round's stage list runs only those stages, in the schedule's order") {
+    Schedule some = schedule;
+    some.rounds[1].stages = {"body", "root"};
+    some.rounds[2].stages = {"legs"};
+    SequenceOptions one = options;
+    one.num_frames = 1;
+    const auto r = TrackSequence(cpu, model, some, testing::PerturbedStart(model), one,
+                                 [&](int f) { return seq.Images(f); });
+    REQUIRE(r.size() == 1);
+    std::vector<std::string> ran;
+    for (const StageTiming& t : r[0].stages) ran.push_back(std::to_string(t.round) + "." + t.stage);
+    CHECK(ran == std::vector<std::string>{"0.root", "0.arms", "0.legs", "0.body", "1.root", "1.body", "2.legs"});
+  }
   SECTION("resuming from frame 1 with the first result as history gives the same poses") {
     SequenceOptions resume = options;
     resume.first_frame = 1;

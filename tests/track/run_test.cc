@@ -151,6 +151,16 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
     CHECK(scored.rows[0].dof == tracked.rows[1].dof);
     CHECK(scored.rows[0].score == Approx(tracked.rows[1].score).epsilon(1e-3));
     CHECK(scored.rows[0].score != Approx(tracked.rows[0].score).epsilon(1e-3));  // frame 1's images, not frame 0's
+    // And their joint centres, as the track wrote them (from the unrounded
+    // pose: within the 0.01 mm the files are written to, plus the rounding).
+    const io::JointsTable joints = io::ReadJointsCsv(out + "/joints.csv");
+    const io::JointsTable tracked_joints = io::ReadJointsCsv(full + "/joints.csv");
+    REQUIRE(joints.rows.size() == 1);
+    CHECK(joints.joint_names == tracked_joints.joint_names);
+    CHECK(joints.rows[0].frame == 1);
+    REQUIRE(joints.rows[0].centres.size() == tracked_joints.rows[1].centres.size());
+    for (std::size_t k = 0; k < joints.rows[0].centres.size(); ++k)
+      CHECK(glm::distance(joints.rows[0].centres[k], tracked_joints.rows[1].centres[k]) < 1e-4);
   }
 }
 

@@ -65,6 +65,7 @@ whole_body = true
 level = 0
 min_step_scale = 0.125
 shrink = 0.25
+stages = ["torso"]
 [[stage]]
 name = "torso"
 dofs = ["root", "lumbar_flexion"]
@@ -92,6 +93,13 @@ scan_range_deg = 45
   CHECK(s.rounds[1].method == Method::kPattern);
   CHECK(s.rounds[1].min_step_scale == 0.125);
   CHECK(s.rounds[1].shrink == 0.25);
+  // No list: every stage runs; a list: only the stages it names.
+  CHECK(s.rounds[0].stages.empty());
+  CHECK(s.rounds[0].Runs("torso"));
+  CHECK(s.rounds[0].Runs("stage1"));
+  CHECK(s.rounds[1].stages == std::vector<std::string>{"torso"});
+  CHECK(s.rounds[1].Runs("torso"));
+  CHECK_FALSE(s.rounds[1].Runs("stage1"));
   REQUIRE(s.stages.size() == 2);
   CHECK(s.stages[0].name == "torso");
   // root_y is fixed, so it is left out.
@@ -154,6 +162,12 @@ TEST_CASE("schedule errors name the file and the key") {
   CHECK_THAT(error("[[round]]\nmethod = \"simplex\"\n"), Catch::Contains("round[0].method"));
   CHECK_THAT(error("[[round]]\nshrink = 1.5\n"), Catch::Contains("round[0].shrink"));
   CHECK_THAT(error("[[round]]\nmin_step_scale = 0\n"), Catch::Contains("round[0].min_step_scale"));
+  CHECK_THAT(error("[[round]]\nstages = [\"root\", \"lgs\"]\n"),
+             Catch::Contains("round[0].stages[1]: unknown stage 'lgs'"));
+  CHECK_THAT(error("[[round]]\nstages = []\n"), Catch::Contains("round[0].stages: must name at least one stage"));
+  // Checked against the schedule's own stages, which may follow the rounds.
+  CHECK_THAT(error("[[round]]\nstages = [\"root\"]\n[[stage]]\nname = \"torso\"\ndofs = [\"root\"]\n"),
+             Catch::Contains("round[0].stages[0]: unknown stage 'root'"));
   CHECK_THAT(error("fixed = [\"nose\"]\n"), Catch::Contains("fixed[0]") && Catch::Contains("nose"));
   CHECK_THAT(error("max_evaluations = 0\n"), Catch::Contains("max_evaluations"));
   CHECK_THAT(error("stages = 3\n"), Catch::Contains("stages: unknown key"));
@@ -168,6 +182,7 @@ TEST_CASE("FormatSchedule writes what ParseScheduleText reads back") {
   s.stages[0].name = "root \"quoted\"";
   s.rounds[1].whole_body = true;
   s.rounds[2].step_scale = 0.1;
+  s.rounds[1].stages = {"legs", "root \"quoted\""};
   s.branch_check = true;        // not the defaults, so that the round trip shows
   s.stages[2].scan_rotation = true;
   const std::string text = FormatSchedule(s, model);
@@ -184,6 +199,7 @@ TEST_CASE("FormatSchedule writes what ParseScheduleText reads back") {
     CHECK(back.rounds[r].min_step_scale == s.rounds[r].min_step_scale);
     CHECK(back.rounds[r].shrink == s.rounds[r].shrink);
     CHECK(back.rounds[r].whole_body == s.rounds[r].whole_body);
+    CHECK(back.rounds[r].stages == s.rounds[r].stages);
   }
   REQUIRE(back.stages.size() == s.stages.size());
   CHECK(s.stages[4].dofs.empty());  // head: neck fixed, but it still adds the head to the render
