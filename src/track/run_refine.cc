@@ -76,6 +76,75 @@ std::vector<int> PickLowest(const std::vector<const Estimates*>& runs) {
   return pick;
 }
 
+// The rows a refinement starts from: pose.csv's frames, times and poses
+// (clamped into the limits), checked against the model and the session's frames.
+struct SourceRows {
+  std::vector<int> frames;
+  std::vector<double> times;
+  Estimates initial;  // scores 0, no sensitivity yet
+};
+
+SourceRows ReadSourceRows(const Session& s, const std::string& source, int frame_count) {
+  const io::PoseTable table = io::ReadPoseCsv(source);
+  if (table.dof_names != body::DofNames(s.model))
+    throw InputError(source, "line 1", "its DoF columns do not match the model " + s.model_file);
+  SourceRows out;
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const io::PoseRow& row = table.rows[i];
+    if (row.frame < 0 || row.frame >= frame_count)
+      throw InputError(source, "line " + std::to_string(i + 2), "frame " + std::to_string(row.frame) +
+                                                                       " is not among the session's " +
+                                                                       std::to_string(frame_count) + " frames");
+    out.frames.push_back(row.frame);
+    out.times.push_back(row.time);
+    out.initial.poses.push_back(body::ClampToLimits(s.model, body::Pose{row.dof}));
+  }
+  out.initial.scores.assign(out.frames.size(), 0.0);
+  out.initial.sensitivity.assign(out.frames.size(), {});
+  return out;
+}
+
+// What decides a refinement's results: a resumed run's journal must match it.
+nlohmann::json JournalHeader(const Session& s, const std::string& source, std::size_t rows, int passes,
+                             const std::vector<double>& variants, bool skip_unchanged) {
+  return {{"journal", kJournalFormat},
+          {"score",
+           {{"rgb", s.score.weights.rgb},
+            {"norm", s.score.weights.norm},
+            {"background", s.score.weights.background},
+            {"uncovered_cost", s.score.uncovered_cost}}},
+          {"sensitivity", s.output.sensitivity},
+          {"source_digest", FileDigest(source)},
+          {"rows", rows},
+          {"model_digest", FileDigest(s.model_file)},
+          {"schedule", s.schedule_text},
+          {"first_round", s.refine.first_round},
+          {"passes", passes},
+          {"smoothness", variants},
+          {"prediction_space", s.prediction.space == PredictionSpace::kRotations ? "rotations" : "angles"},
+          {"skip_unchanged", skip_unchanged}};
+}
+
+// Whether row i of `frames` has both neighbours in its run of consecutive
+// frames (RefineStarts starts it midway between them; the smoothness prior
+// pulls it towards that start).
+bool BetweenNeighbours(const std::vector<int>& frames, std::size_t i) {
+  return i > 0 && i + 1 < frames.size() && frames[i - 1] + 1 == frames[i] && frames[i + 1] == frames[i] + 1;
+}
+
+// The journal's entry `k`, which must be row `index` of pass `pass` of
+// refinement `variant` (a resumed run replays the entries in run order).
+const JournalEntry& ExpectedEntry(const RefineJournal& journal, const std::string& path, std::size_t k, int variant,
+                                  int pass, int index) {
+  const JournalEntry& e = journal.entries()[k];
+  if (e.variant != variant || e.pass != pass || e.index != index)
+    throw InputError(path, "line " + std::to_string(k + 2),
+                     "refinement " + std::to_string(e.variant) + " pass " + std::to_string(e.pass) + " row " +
+                         std::to_string(e.index) + " where refinement " + std::to_string(variant) + " pass " +
+                         std::to_string(pass) + " row " + std::to_string(index) + " was expected");
+  return e;
+}
+
 }  // namespace
 
 RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
@@ -84,9 +153,6 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   const std::string dir = options.dir.empty() ? s.output.folder : options.dir;
   const std::string source = (fs::path(dir) / "pose.csv").string();
   if (!fs::exists(source)) throw InputError(source, "", "no such file: track the session first (ellitrack track)");
-  const io::PoseTable table = io::ReadPoseCsv(source);
-  if (table.dof_names != body::DofNames(s.model))
-    throw InputError(source, "line 1", "its DoF columns do not match the model " + s.model_file);
   const int passes = options.passes >= 0 ? options.passes : s.refine.passes;
   if (passes > 0 && s.schedule.rounds.empty())
     throw InputError(s.file, "track.round", "the schedule has no rounds to refine with");
@@ -98,22 +164,11 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
 
   SessionInputs in(s);
   Warn(options.warn, in.warnings());
-  std::vector<int> frames;
-  std::vector<double> times;
-  Estimates initial;
-  for (std::size_t i = 0; i < table.rows.size(); ++i) {
-    const io::PoseRow& row = table.rows[i];
-    if (row.frame < 0 || row.frame >= in.frame_count())
-      throw InputError(source, "line " + std::to_string(i + 2), "frame " + std::to_string(row.frame) +
-                                                                       " is not among the session's " +
-                                                                       std::to_string(in.frame_count()) + " frames");
-    frames.push_back(row.frame);
-    times.push_back(row.time);
-    initial.poses.push_back(body::ClampToLimits(s.model, body::Pose{row.dof}));
-  }
-  const std::size_t rows = initial.poses.size();
-  initial.scores.assign(rows, 0.0);
-  initial.sensitivity.assign(rows, {});
+  const SourceRows source_rows = ReadSourceRows(s, source, in.frame_count());
+  const std::vector<int>& frames = source_rows.frames;
+  const std::vector<double>& times = source_rows.times;
+  const Estimates& initial = source_rows.initial;
+  const std::size_t rows = frames.size();
   RefineSummary summary;
   summary.out_dir = (fs::path(dir) / "refined").string();
   summary.frames = static_cast<int>(rows);
@@ -126,23 +181,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   const fs::path out = fs::path(dir) / "refined";
   fs::create_directories(out);
   const std::string journal_path = (out / "journal.jsonl").string();
-  // What decides the results (a resumed run must match it).
-  const nlohmann::json header = {{"journal", kJournalFormat},
-                                 {"score",
-                                  {{"rgb", s.score.weights.rgb},
-                                   {"norm", s.score.weights.norm},
-                                   {"background", s.score.weights.background},
-                                   {"uncovered_cost", s.score.uncovered_cost}}},
-                                 {"sensitivity", s.output.sensitivity},
-                                 {"source_digest", FileDigest(source)},
-                                 {"rows", rows},
-                                 {"model_digest", FileDigest(s.model_file)},
-                                 {"schedule", s.schedule_text},
-                                 {"first_round", s.refine.first_round},
-                                 {"passes", passes},
-                                 {"smoothness", variants},
-                                 {"prediction_space", s.prediction.space == PredictionSpace::kRotations ? "rotations" : "angles"},
-                                 {"skip_unchanged", options.skip_unchanged}};
+  const nlohmann::json header = JournalHeader(s, source, rows, passes, variants, options.skip_unchanged);
   const bool resume = options.resume && fs::exists(journal_path);
   if (options.resume && !resume) Warn(options.warn, {journal_path + ": no journal to resume; refining from the first pass"});
   if (!resume)
@@ -218,12 +257,8 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
       FramePrefetcher prefetch(in, frames.empty() ? 0 : frames.back() + 1);
       for (std::size_t i = 0; i < rows; ++i) {
         if (replayed < journal.entries().size()) {  // done before the interruption
-          const JournalEntry& e = journal.entries()[replayed];
-          if (e.variant != static_cast<int>(v) || e.pass != pass || e.index != static_cast<int>(i))
-            throw InputError(journal_path, "line " + std::to_string(replayed + 2),
-                             "refinement " + std::to_string(e.variant) + " pass " + std::to_string(e.pass) + " row " +
-                                 std::to_string(e.index) + " where refinement " + std::to_string(v) + " pass " +
-                                 std::to_string(pass) + " row " + std::to_string(i) + " was expected");
+          const JournalEntry& e = ExpectedEntry(journal, journal_path, replayed, static_cast<int>(v), pass,
+                                                static_cast<int>(i));
           next.poses[i] = body::Pose{e.pose};
           next.scores[i] = e.score;
           next.sensitivity[i] = e.sensitivity;
@@ -243,8 +278,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
           while (later < rows && !search[later]) ++later;
           engine.engine->SetImages(prefetch.Get(frames[i], later < rows ? frames[later] : -1));
           TrackOptions frame_track = track;
-          if (smoothness > 0 && i > 0 && i + 1 < rows && frames[i - 1] + 1 == frames[i] &&
-              frames[i + 1] == frames[i] + 1)  // between two neighbours: pulled towards their mean, its start
+          if (smoothness > 0 && BetweenNeighbours(frames, i))  // pulled towards the neighbours' mean, its start
             frame_track.score.prior = SmoothnessPrior(s.model, starts[i], smoothness);
           r = RefineFrame(*engine.engine, s.model, schedule, starts[i], cur.poses[i], frame_track);
         }
