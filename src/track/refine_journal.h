@@ -28,7 +28,7 @@
 namespace ellitrack::track {
 
 // The format written in the header's "journal" key; Resume refuses others.
-inline constexpr int kJournalFormat = 2;
+inline constexpr int kJournalFormat = 3;
 
 struct JournalEntry {
   int variant = 0;  // 0-based: which refinement (RefineOptions::smoothness value)

@@ -63,20 +63,8 @@ std::vector<engine::Render> RenderPose(engine::Engine& engine, const body::BodyM
 }
 
 nlohmann::json Settings(const Session& s, const SessionInputs& in, const io::FrameRange& range) {
-  nlohmann::json cams = nlohmann::json::array();
-  for (std::size_t i = 0; i < s.cameras.size(); ++i)
-    cams.push_back({{"name", in.cameras()[i].name},
-                    {"input", s.cameras[i].input},
-                    {"background", s.cameras[i].background},
-                    {"size", {in.views()[i].width, in.views()[i].height}}});
-  const engine::Lighting lighting = SessionLighting(s, in.cameras());
-  nlohmann::json lights = nlohmann::json::array();
-  for (const engine::Light& l : lighting.lights)
-    lights.push_back({{"position", {l.position_world.x, l.position_world.y, l.position_world.z}},
-                      {"direction", {l.direction_world.x, l.direction_world.y, l.direction_world.z}},
-                      {"cone_half_angle", l.cone_half_angle_deg},
-                      {"penumbra", l.penumbra_deg},
-                      {"intensity", l.intensity}});
+  nlohmann::json cams = CamerasJson(s, in);
+  for (std::size_t i = 0; i < cams.size(); ++i) cams[i]["size"] = {in.views()[i].width, in.views()[i].height};
   return {{"session", s.file},
           {"calibration", s.calibration},
           {"model", s.model_file},
@@ -91,7 +79,7 @@ nlohmann::json Settings(const Session& s, const SessionInputs& in, const io::Fra
             {"uncovered_cost", s.score.uncovered_cost}}},
           {"prediction",
            {{"max_change_m", s.prediction.max_change_m}, {"max_change_deg", s.prediction.max_change_deg}}},
-          {"lighting", {{"ambient", lighting.ambient}, {"lights", lights}}},
+          {"lighting", LightingJson(SessionLighting(s, in.cameras()))},
           {"schedule", s.schedule_text}};
 }
 

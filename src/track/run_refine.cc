@@ -105,9 +105,15 @@ SourceRows ReadSourceRows(const Session& s, const std::string& source, int frame
 }
 
 // What decides a refinement's results: a resumed run's journal must match it.
-nlohmann::json JournalHeader(const Session& s, const std::string& source, std::size_t rows, int passes,
-                             const std::vector<double>& variants, bool skip_unchanged) {
+// The images themselves are not digested (reading every frame again would
+// cost a pass); their paths, the calibration file and the lights are.
+nlohmann::json JournalHeader(const Session& s, const SessionInputs& in, const std::string& source, std::size_t rows,
+                             int passes, const std::vector<double>& variants, bool skip_unchanged) {
   return {{"journal", kJournalFormat},
+          {"calibration_digest", FileDigest(s.calibration)},
+          {"cameras", run_support::CamerasJson(s, in)},
+          {"fields", s.fields ? (*s.fields == io::FieldOrder::kTopFirst ? "top" : "bottom") : "off"},
+          {"lighting", run_support::LightingJson(SessionLighting(s, in.cameras()))},
           {"score",
            {{"rgb", s.score.weights.rgb},
             {"norm", s.score.weights.norm},
@@ -181,7 +187,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   const fs::path out = fs::path(dir) / "refined";
   fs::create_directories(out);
   const std::string journal_path = (out / "journal.jsonl").string();
-  const nlohmann::json header = JournalHeader(s, source, rows, passes, variants, options.skip_unchanged);
+  const nlohmann::json header = JournalHeader(s, in, source, rows, passes, variants, options.skip_unchanged);
   const bool resume = options.resume && fs::exists(journal_path);
   if (options.resume && !resume) Warn(options.warn, {journal_path + ": no journal to resume; refining from the first pass"});
   if (!resume)

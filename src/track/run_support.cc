@@ -40,4 +40,25 @@ void Warn(const std::function<void(const std::string&)>& warn, const std::vector
     for (const std::string& l : lines) warn(l);
 }
 
+nlohmann::json LightingJson(const engine::Lighting& lighting) {
+  nlohmann::json lights = nlohmann::json::array();
+  for (const engine::Light& l : lighting.lights)
+    lights.push_back({{"position", {l.position_world.x, l.position_world.y, l.position_world.z}},
+                      {"direction", {l.direction_world.x, l.direction_world.y, l.direction_world.z}},
+                      {"cone_half_angle", l.cone_half_angle_deg},
+                      {"penumbra", l.penumbra_deg},
+                      {"intensity", l.intensity}});
+  return {{"ambient", lighting.ambient}, {"lights", lights}};
+}
+
+nlohmann::json CamerasJson(const Session& s, const SessionInputs& in) {
+  nlohmann::json cams = nlohmann::json::array();
+  for (std::size_t i = 0; i < s.cameras.size(); ++i)
+    cams.push_back({{"name", in.cameras()[i].name},
+                    {"input", s.cameras[i].input},
+                    {"first_index", s.cameras[i].first_index},
+                    {"background", s.cameras[i].background}});
+  return cams;
+}
+
 }  // namespace ellitrack::track::run_support

@@ -1,6 +1,7 @@
 // Pieces shared by the run loops of `ellitrack track`, `render` and
 // `refine` (run.cc, run_refine.cc): the engine choice, frames read one ahead,
-// frame ranges, warnings and the sensitivity.csv columns. Internal to
+// frame ranges, warnings, the sensitivity.csv columns and the settings'
+// JSON shared by summary.json and the refine journal. Internal to
 // ellitrack_track.
 #pragma once
 
@@ -10,6 +11,8 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "body/model.h"
 #include "engine/context.h"
@@ -85,6 +88,15 @@ io::FrameRange Range(const std::string& text, int frame_count, const std::string
 
 // Wall seconds since `since` (steady clock).
 double SecondsSince(std::chrono::steady_clock::time_point since);
+
+// The lights as JSON: {"ambient", "lights": [{"position", "direction" (world
+// frame, metres / unit vector), "cone_half_angle", "penumbra" (degrees),
+// "intensity"}]}.
+nlohmann::json LightingJson(const engine::Lighting& lighting);
+
+// Per camera of the session: name (the calibration's), input, first_index,
+// background (resolved paths, as the session gives them).
+nlohmann::json CamerasJson(const Session& s, const SessionInputs& in);
 
 // Passes each line to `warn` (which may be empty).
 void Warn(const std::function<void(const std::string&)>& warn, const std::vector<std::string>& lines);

@@ -239,6 +239,23 @@ TEST_CASE("refine --resume: an interrupted run continues from its journal and en
                                                Catch::Matchers::Contains("line 1: source_digest") &&
                                                Catch::Matchers::Contains("without --resume"));
   }
+  SECTION("a journal of other cameras or lights is refused, naming the field") {
+    RefineRunOptions again = ro;
+    again.resume = true;
+    Session other_calibration = s;  // the same cameras, another file (a comment added)
+    other_calibration.calibration = dir.File("Calib_commented.toml");
+    { std::ofstream(other_calibration.calibration) << "# moved\n" << ReadFile(s.calibration); }
+    CHECK_THROWS_WITH(RunRefine(other_calibration, again), Catch::Matchers::Contains("line 1: calibration_digest"));
+    Session other_lights = s;
+    other_lights.lighting.ambient += 0.05;
+    CHECK_THROWS_WITH(RunRefine(other_lights, again), Catch::Matchers::Contains("line 1: lighting"));
+    Session other_input = s;  // the same images under another path
+    std::string& input = other_input.cameras[0].input;
+    input.insert(input.rfind('/'), "/.");
+    CHECK_THROWS_WITH(RunRefine(other_input, again), Catch::Matchers::Contains("line 1: cameras"));
+    // The session as it was still resumes.
+    CHECK(RunRefine(s, again).resumed == 8);
+  }
   SECTION("a malformed entry is refused, naming its line") {
     std::string text = ReadFile(journal);
     const std::size_t second = text.find('\n') + 1;
