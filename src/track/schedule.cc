@@ -192,6 +192,10 @@ Schedule ParseSchedule(const toml::table& table, const body::BodyModel& model, c
     for (std::size_t i = 0; i < stages->size(); ++i) {
       Stage s = ParseStage(Fields(*stages->get(i)->as_table(), file, top.Key("stage[" + std::to_string(i) + "]")), model);
       if (s.name.empty()) s.name = "stage" + std::to_string(i);
+      for (std::size_t k = 0; k < sched.stages.size(); ++k)  // names are what round.stages refers to
+        if (sched.stages[k].name == s.name)
+          Fields(*stages->get(i)->as_table(), file, top.Key("stage[" + std::to_string(i) + "]"))
+              .Fail("name", "'" + s.name + "' already names stage[" + std::to_string(k) + "]");
       sched.stages.push_back(std::move(s));
     }
   }

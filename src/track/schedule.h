@@ -30,7 +30,7 @@
 //   stages = ["body"]     # names of the stages this round runs, in schedule
 //                         # order (default: all of them)
 //   [[stage]]
-//   name = "root"
+//   name = "root"         # unique (round.stages names stages); default "stage<i>"
 //   dofs = ["root"]       # required; DoF names; "root" = the 6 root DoF; a
 //                         # joint name (e.g. "l_shoulder") = its 3 angles;
 //                         # [] = none (the stage only adds segments)

@@ -165,6 +165,10 @@ TEST_CASE("schedule errors name the file and the key") {
   CHECK_THAT(error("[[round]]\nstages = [\"root\", \"lgs\"]\n"),
              Catch::Contains("round[0].stages[1]: unknown stage 'lgs'"));
   CHECK_THAT(error("[[round]]\nstages = []\n"), Catch::Contains("round[0].stages: must name at least one stage"));
+  CHECK_THAT(error("[[stage]]\nname = \"a\"\ndofs = [\"root\"]\n[[stage]]\nname = \"a\"\ndofs = []\n"),
+             Catch::Contains("stage[1].name: 'a' already names stage[0]"));
+  CHECK_THAT(error("[[stage]]\nname = \"stage1\"\ndofs = [\"root\"]\n[[stage]]\ndofs = []\n"),
+             Catch::Contains("stage[1].name: 'stage1' already names stage[0]"));  // the default name of stage 1
   // Checked against the schedule's own stages, which may follow the rounds.
   CHECK_THAT(error("[[round]]\nstages = [\"root\"]\n[[stage]]\nname = \"torso\"\ndofs = [\"root\"]\n"),
              Catch::Contains("round[0].stages[0]: unknown stage 'root'"));
