@@ -51,6 +51,17 @@ nlohmann::json LightingJson(const engine::Lighting& lighting) {
   return {{"ambient", lighting.ambient}, {"lights", lights}};
 }
 
+nlohmann::json ScoreJson(const ScoreOptions& score) {
+  return {{"rgb", score.weights.rgb},
+          {"norm", score.weights.norm},
+          {"background", score.weights.background},
+          {"uncovered_cost", score.uncovered_cost}};
+}
+
+const char* FieldsName(const Session& s) {
+  return s.fields ? (*s.fields == io::FieldOrder::kTopFirst ? "top" : "bottom") : "off";
+}
+
 nlohmann::json CamerasJson(const Session& s, const SessionInputs& in) {
   nlohmann::json cams = nlohmann::json::array();
   for (std::size_t i = 0; i < s.cameras.size(); ++i)

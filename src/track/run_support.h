@@ -94,6 +94,12 @@ double SecondsSince(std::chrono::steady_clock::time_point since);
 // "intensity"}]}.
 nlohmann::json LightingJson(const engine::Lighting& lighting);
 
+// The [score] options as JSON: {"rgb", "norm", "background", "uncovered_cost"}.
+nlohmann::json ScoreJson(const ScoreOptions& score);
+
+// The session's field separation: "top", "bottom" (first field) or "off".
+const char* FieldsName(const Session& s);
+
 // Per camera of the session: name (the calibration's), input, first_index,
 // background (resolved paths, as the session gives them).
 nlohmann::json CamerasJson(const Session& s, const SessionInputs& in);

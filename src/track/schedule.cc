@@ -190,12 +190,12 @@ Schedule ParseSchedule(const toml::table& table, const body::BodyModel& model, c
   if (const toml::array* stages = top.Tables("stage")) {
     sched.stages.clear();
     for (std::size_t i = 0; i < stages->size(); ++i) {
-      Stage s = ParseStage(Fields(*stages->get(i)->as_table(), file, top.Key("stage[" + std::to_string(i) + "]")), model);
+      const Fields f(*stages->get(i)->as_table(), file, top.Key("stage[" + std::to_string(i) + "]"));
+      Stage s = ParseStage(f, model);
       if (s.name.empty()) s.name = "stage" + std::to_string(i);
       for (std::size_t k = 0; k < sched.stages.size(); ++k)  // names are what round.stages refers to
         if (sched.stages[k].name == s.name)
-          Fields(*stages->get(i)->as_table(), file, top.Key("stage[" + std::to_string(i) + "]"))
-              .Fail("name", "'" + s.name + "' already names stage[" + std::to_string(k) + "]");
+          f.Fail("name", "'" + s.name + "' already names stage[" + std::to_string(k) + "]");
       sched.stages.push_back(std::move(s));
     }
   }
