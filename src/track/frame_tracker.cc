@@ -208,7 +208,7 @@ FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, con
       const SearchResult sr =
           round.method == Method::kPattern
               ? PatternSearch(objective, problem, result.pose, PatternOptions{stage.pairs, round.min_step_scale, round.shrink})
-              : SingleVariableSearch(objective, problem, result.pose, SingleOptions{stage.isolated});
+              : SingleVariableSearch(objective, problem, result.pose, SingleOptions{stage.isolated, stage.aimed});
       result.pose = sr.pose;
       result.stages.push_back(StageTiming{stage.name, static_cast<int>(r), round.level,
                                           sr.evaluations + extra_evaluations, sr.calls + extra_calls, sr.score,

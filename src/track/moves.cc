@@ -49,6 +49,20 @@ std::array<double, 3> NearestAngles(const body::Joint& joint, const glm::dmat3& 
   return da < dq ? second : best;
 }
 
+// The smallest rotation turning direction `from` into direction `to`
+// (neither need be unit; identity when either is zero or they are parallel).
+glm::dmat3 SwingBetween(const glm::dvec3& from, const glm::dvec3& to) {
+  const double lf = glm::length(from), lt = glm::length(to);
+  if (!(lf > 0) || !(lt > 0)) return glm::dmat3(1.0);
+  const glm::dvec3 a = from / lf, b = to / lt;
+  const glm::dvec3 k = glm::cross(a, b);
+  const double c = glm::dot(a, b), s2 = glm::dot(k, k);
+  if (s2 < 1e-24 || c < -0.999999) return glm::dmat3(1.0);  // parallel (antiparallel: no unique swing; never near)
+  // Rodrigues: R = I + [k]x + [k]x^2 (1 - c) / |k|^2 (glm: column-major).
+  const glm::dmat3 kx(0.0, k.z, -k.y, -k.z, 0.0, k.x, k.y, -k.x, 0.0);
+  return glm::dmat3(1.0) + kx + kx * kx * ((1.0 - c) / s2);
+}
+
 }  // namespace
 
 IsolatedMoves::IsolatedMoves(const body::BodyModel& model)
@@ -86,6 +100,68 @@ std::optional<body::Pose> IsolatedMoves::Move(const body::Pose& pose, int dof, d
       if (!limits_[first + a].Contains(q[a])) return std::nullopt;
       out.dof[first + a] = q[a];
     }
+  }
+  return out;
+}
+
+AimedMoves::AimedMoves(const body::BodyModel& model)
+    : model_(model),
+      children_(body::ChildrenOf(model)),
+      order_(body::TopologicalOrder(model)),
+      descendants_(static_cast<std::size_t>(model.SegmentCount())),
+      limits_(body::DofLimits(model)) {
+  // A segment's descendants in topological order: walk the order once per
+  // ancestor of each segment.
+  for (int c : order_)
+    for (int a = model.segments[static_cast<std::size_t>(c)].parent; a >= 0;
+         a = model.segments[static_cast<std::size_t>(a)].parent)
+      descendants_[static_cast<std::size_t>(a)].push_back(c);
+}
+
+bool AimedMoves::Applicable(int dof, const std::vector<bool>& allowed) const {
+  const int s = dof < body::kRootDofCount ? 0 : SegmentOfDof(dof);
+  if (dof < 0 || s >= model_.SegmentCount() || descendants_[static_cast<std::size_t>(s)].empty()) return false;
+  for (int c : descendants_[static_cast<std::size_t>(s)])
+    for (int a = 0; a < body::kAnglesPerJoint; ++a) {
+      const std::size_t d = static_cast<std::size_t>(body::JointDofIndex(c) + a);
+      if (d >= allowed.size() || !allowed[d]) return false;
+    }
+  return true;
+}
+
+std::optional<body::Pose> AimedMoves::Move(const body::Pose& pose, int dof, double delta) const {
+  const int s = dof < body::kRootDofCount ? 0 : SegmentOfDof(dof);
+  if (dof < 0 || s >= model_.SegmentCount() || descendants_[static_cast<std::size_t>(s)].empty()) return std::nullopt;
+  const std::size_t d = static_cast<std::size_t>(dof);
+  body::Pose out = pose;
+  out.dof[d] += delta;
+  if (!limits_[d].Contains(out.dof[d])) return std::nullopt;
+  const std::vector<Rigid3> before = body::SegmentTransforms(model_, pose);
+  // world_from_segment after the move: the moved segment's from the changed
+  // DoF alone, the descendants' as chosen below (parents first).
+  std::vector<Rigid3> after = before;
+  after[static_cast<std::size_t>(s)] = body::SegmentTransforms(model_, out)[static_cast<std::size_t>(s)];
+  for (int c : descendants_[static_cast<std::size_t>(s)]) {
+    const body::Segment& seg = model_.segments[static_cast<std::size_t>(c)];
+    const Rigid3& parent = after[static_cast<std::size_t>(seg.parent)];
+    const Rigid3& old = before[static_cast<std::size_t>(c)];
+    Rigid3& now = after[static_cast<std::size_t>(c)];
+    now.translation = parent * seg.joint.offset;  // the joint centre follows the parent
+    now.rotation = old.rotation;
+    const std::vector<int>& kids = children_[static_cast<std::size_t>(c)];
+    std::optional<glm::dvec3> distal;  // old world position of the distal point
+    if (kids.size() == 1) distal = before[static_cast<std::size_t>(kids[0])].translation;
+    else if (kids.empty() && seg.tip) distal = old * *seg.tip;
+    if (distal) now.rotation = SwingBetween(*distal - old.translation, *distal - now.translation) * old.rotation;
+    // The triple nearest the current one inside the limits (past a limit, the
+    // nearest rotation there: the segment then points near its distal point).
+    const std::size_t first = static_cast<std::size_t>(body::JointDofIndex(c));
+    const std::array<double, 3> current = {body::Radians(pose.dof[first]), body::Radians(pose.dof[first + 1]),
+                                           body::Radians(pose.dof[first + 2])};
+    const std::array<double, 3> q = body::NearestJointAngles(
+        seg.joint, glm::transpose(parent.rotation) * now.rotation, current, seg.joint.limits);
+    for (std::size_t a = 0; a < 3; ++a) out.dof[first + a] = limits_[first + a].Clamp(body::Degrees(q[a]));
+    now.rotation = parent.rotation * body::JointRotation(seg.joint, q);
   }
   return out;
 }

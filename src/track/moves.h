@@ -41,6 +41,43 @@ class IsolatedMoves {
   std::vector<body::Limits> limits_;
 };
 
+// An aimed move changes one DoF of a segment and re-aims every segment below
+// it so that their distal points stay where they were: each descendant keeps
+// its world orientation except for the smallest turn (a swing, no rotation
+// about the new direction) that points it from its moved joint centre back
+// at its distal point's old position. The distal point of a segment is its
+// child's joint centre when it has exactly one child, else its tip (hands,
+// feet, head); a segment with several children (pelvis, thorax) or with
+// neither keeps its world orientation. So a root twist turns the pelvis
+// alone while the thighs swing to keep the knees and the shanks the ankles
+// (an isolated move would carry the legs sideways with the hip centres), and
+// a root translation shifts the pelvis with the legs re-aimed at the feet.
+// This is the coupled direction of "the root's error compensated in every
+// joint" that no single-DoF or isolated move follows (docs/track.md).
+class AimedMoves {
+ public:
+  // Borrows the model.
+  explicit AimedMoves(const body::BodyModel& model);
+
+  // Whether DoF `dof` has an aimed move that changes only DoF in `allowed`
+  // (per DoF, true = may change): the DoF's segment has descendants and all
+  // their joint DoF are allowed. Root translations included.
+  bool Applicable(int dof, const std::vector<bool>& allowed) const;
+
+  // `pose` with DoF `dof` changed by `delta` (metres for root_x/y/z, else
+  // degrees) and the descendants' joints re-solved (the solution nearest
+  // their current angles). nullopt when not applicable, or when a changed
+  // value would leave its limits.
+  std::optional<body::Pose> Move(const body::Pose& pose, int dof, double delta) const;
+
+ private:
+  const body::BodyModel& model_;
+  std::vector<std::vector<int>> children_;
+  std::vector<int> order_;                   // topological
+  std::vector<std::vector<int>> descendants_;  // per segment, topological order, itself excluded
+  std::vector<body::Limits> limits_;
+};
+
 // The first-round joint scan (Stage::scan): `pose` with the first two
 // angles (flexion, abduction) of `segment`'s joint moved to every point of a
 // grid `step_deg` apart around their current values, up to

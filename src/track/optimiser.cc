@@ -219,21 +219,27 @@ SearchResult SingleVariableSearch(Objective& objective, const SearchProblem& pro
   CheckProblem(problem, start, model);
   const std::vector<body::Limits> limits = LimitsOf(model);
   const IsolatedMoves isolated(model);
+  const AimedMoves aimed(model);
   const std::vector<bool> allowed = AllowedDofs(problem, model);
   SearchResult result;
   result.pose = body::ClampToLimits(model, start);
   result.score = Score(objective, problem, {result.pose}, result)[0];
   // Directions: each DoF (plain), then, with options.isolated, the isolated
-  // move of each DoF that has one (moves.h).
+  // move of each DoF that has one, then with options.aimed the aimed moves
+  // (moves.h).
+  enum class Kind { kPlain, kIsolated, kAimed };
   struct Direction {
     std::size_t entry;
-    bool isolated;
+    Kind kind;
   };
   std::vector<Direction> directions;
-  for (std::size_t i = 0; i < problem.dofs.size(); ++i) directions.push_back({i, false});
+  for (std::size_t i = 0; i < problem.dofs.size(); ++i) directions.push_back({i, Kind::kPlain});
   if (options.isolated)
     for (std::size_t i = 0; i < problem.dofs.size(); ++i)
-      if (isolated.Applicable(problem.dofs[i], allowed)) directions.push_back({i, true});
+      if (isolated.Applicable(problem.dofs[i], allowed)) directions.push_back({i, Kind::kIsolated});
+  if (options.aimed)
+    for (std::size_t i = 0; i < problem.dofs.size(); ++i)
+      if (aimed.Applicable(problem.dofs[i], allowed)) directions.push_back({i, Kind::kAimed});
   for (const Direction& dir : directions) {
     if (result.evaluations >= problem.max_evaluations) break;
     const std::size_t d = static_cast<std::size_t>(problem.dofs[dir.entry]);
@@ -241,7 +247,8 @@ SearchResult SingleVariableSearch(Objective& objective, const SearchProblem& pro
     const body::Pose base = result.pose;
     // The pose at offset t along the direction; nullopt outside the limits.
     auto at = [&](double t) -> std::optional<body::Pose> {
-      if (dir.isolated) return isolated.Move(base, static_cast<int>(d), t);
+      if (dir.kind == Kind::kIsolated) return isolated.Move(base, static_cast<int>(d), t);
+      if (dir.kind == Kind::kAimed) return aimed.Move(base, static_cast<int>(d), t);
       body::Pose p = base;
       p.dof[d] = limits[d].Clamp(base.dof[d] + t);
       return p;

@@ -132,6 +132,9 @@ struct SingleOptions {
   // After the DoF, also step along the isolated move of each DoF that has
   // one (moves.h), with the same probes and parabola.
   bool isolated = false;
+  // Then also step along the aimed move of each DoF that has one (moves.h:
+  // the segment moves, everything below it re-aimed at its distal points).
+  bool aimed = false;
 };
 
 // Multi-parameter downhill stepping: every iteration scores the current
@@ -144,12 +147,13 @@ SearchResult PatternSearch(Objective& objective, const SearchProblem& problem, c
                            const PatternOptions& options);
 
 // Single-variable stepping, one direction after another (each DoF, then
-// with options.isolated each DoF's isolated move): probes +-step and
+// with options.isolated each DoF's isolated move, then with options.aimed
+// each DoF's aimed move): probes +-step and
 // +-2 step in one batch, keeps stepping while the best is the outermost
 // probe, then fits a parabola through the best probe and its two
 // neighbours and scores its vertex (kept only when it is better). Skipped
 // for non-convex or degenerate triples. Values are clamped into the limits
-// (isolated moves that would leave them are not probed).
+// (isolated and aimed moves that would leave them are not probed).
 SearchResult SingleVariableSearch(Objective& objective, const SearchProblem& problem, const body::Pose& start,
                                   const SingleOptions& options = {});
 

@@ -61,7 +61,7 @@ Round ParseRound(const Fields& f, const Round& fallback) {
 
 // Stage with its DoF not yet filtered by `free`.
 Stage ParseStage(const Fields& f, const body::BodyModel& model) {
-  f.CheckKeys({"name", "dofs", "segments", "step_m", "step_deg", "pairs", "isolated", "scan", "scan_rotation", "scan_step_deg",
+  f.CheckKeys({"name", "dofs", "segments", "step_m", "step_deg", "pairs", "isolated", "aimed", "scan", "scan_rotation", "scan_step_deg",
                "scan_range_deg"});
   Stage s;
   s.name = f.String("name").value_or("");
@@ -78,6 +78,7 @@ Stage ParseStage(const Fields& f, const body::BodyModel& model) {
   s.step_deg = f.Positive("step_deg", s.step_deg);
   s.pairs = f.Bool("pairs").value_or(false);
   s.isolated = f.Bool("isolated").value_or(false);
+  s.aimed = f.Bool("aimed").value_or(false);
   const auto scan = f.Strings("scan").value_or(std::vector<std::string>{});
   for (std::size_t i = 0; i < scan.size(); ++i) {
     const int seg = model.FindSegment(scan[i]);
@@ -252,6 +253,7 @@ std::string FormatSchedule(const Schedule& schedule, const body::BodyModel& mode
                                  {"step_deg", st.step_deg},
                                  {"pairs", st.pairs},
                                  {"isolated", st.isolated},
+                                 {"aimed", st.aimed},
                                  {"scan", scan},
                                  {"scan_rotation", st.scan_rotation},
                                  {"scan_step_deg", st.scan_step_deg},

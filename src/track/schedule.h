@@ -40,6 +40,8 @@
 //   pairs = true          # pattern search also tries (+-, +-) on each pair
 //   isolated = false      # single rounds also move each segment alone (its
 //                         # children keep their world orientation; moves.h)
+//   aimed = false         # single rounds also move each DoF with everything
+//                         # below it re-aimed at its distal points (moves.h)
 //   scan = ["l_upper_arm"]  # first round: grid over these segments' joint
 //                         # flexion x abduction before the search
 //   scan_step_deg = 10.0
@@ -71,6 +73,9 @@ struct Stage {
   // Single-variable rounds also step along each DoF's isolated move (the
   // segment alone, its children keeping their world orientation; track/moves.h).
   bool isolated = false;
+  // Single-variable rounds also step along each DoF's aimed move (the
+  // segments below re-aimed at their distal points' old positions; moves.h).
+  bool aimed = false;
   // First round only, before the search: for each of these segments, a grid
   // over its joint's flexion x abduction around the start (scan_step_deg
   // apart, up to scan_range_deg away, within the limits) in one batch,

@@ -97,6 +97,127 @@ TEST_CASE("isolated moves: not for translations, leaves or children the search m
   CHECK_FALSE(moves.Move(at_limit, elbow, 1.0));
 }
 
+// A segment's distal point for the aimed moves (moves.h): its only child's
+// joint centre, else its tip; none for several children.
+std::optional<glm::dvec3> Distal(const body::BodyModel& model, const std::vector<std::vector<int>>& children,
+                                 const std::vector<Rigid3>& world_from_segment, int s) {
+  const std::vector<int>& kids = children[static_cast<std::size_t>(s)];
+  if (kids.size() == 1) return world_from_segment[static_cast<std::size_t>(kids[0])].translation;
+  const auto& tip = model.segments[static_cast<std::size_t>(s)].tip;
+  if (kids.empty() && tip) return world_from_segment[static_cast<std::size_t>(s)] * *tip;
+  return std::nullopt;
+}
+
+bool Below(const body::BodyModel& model, int segment, int ancestor) {
+  for (int a = model.segments[static_cast<std::size_t>(segment)].parent; a >= 0;
+       a = model.segments[static_cast<std::size_t>(a)].parent)
+    if (a == ancestor) return true;
+  return false;
+}
+
+TEST_CASE("an aimed move: every segment below points from its moved joint centre at its distal point's old place") {
+  const body::BodyModel& model = Adult();
+  const AimedMoves moves(model);
+  const std::vector<bool> all(static_cast<std::size_t>(model.DofCount()), true);
+  const std::vector<std::vector<int>> children = body::ChildrenOf(model);
+  std::mt19937 rng(5);
+  int tried = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    const body::Pose pose = RandomPose(model, rng);
+    const std::vector<Rigid3> before = body::SegmentTransforms(model, pose);
+    for (int dof = 0; dof < model.DofCount(); ++dof) {
+      INFO("trial " << trial << " DoF " << body::DofNames(model)[static_cast<std::size_t>(dof)]);
+      const int seg = dof < body::kRootDofCount ? 0 : 1 + (dof - body::kRootDofCount) / body::kAnglesPerJoint;
+      bool has_below = false;
+      for (int c = 0; c < model.SegmentCount(); ++c) has_below = has_below || Below(model, c, seg);
+      CHECK(moves.Applicable(dof, all) == has_below);
+      const double delta = dof < 3 ? 0.02 : 3.0;  // metres, degrees
+      const std::optional<body::Pose> moved = moves.Move(pose, dof, delta);
+      if (!has_below) {
+        CHECK_FALSE(moved);
+        continue;
+      }
+      if (!moved) continue;  // a re-solved joint would leave its limits
+      ++tried;
+      CHECK(moved->dof[static_cast<std::size_t>(dof)] == Approx(pose.dof[static_cast<std::size_t>(dof)] + delta));
+      const std::vector<Rigid3> after = body::SegmentTransforms(model, *moved);
+      for (int c = 0; c < model.SegmentCount(); ++c) {
+        INFO("segment " << model.segments[static_cast<std::size_t>(c)].name);
+        if (!Below(model, c, seg)) {
+          if (c != seg) CHECK(glm::length(after[static_cast<std::size_t>(c)].translation -
+                                          before[static_cast<std::size_t>(c)].translation) < 1e-12);
+          continue;
+        }
+        const std::optional<glm::dvec3> old_distal = Distal(model, children, before, c);
+        const glm::dmat3& r0 = before[static_cast<std::size_t>(c)].rotation;
+        const glm::dmat3& r1 = after[static_cast<std::size_t>(c)].rotation;
+        if (!old_distal) {  // several children or no end point: the world orientation is kept
+          CHECK(AngleBetween(r0, r1) < 1e-6);
+          continue;
+        }
+        // Aimed: the new distal direction points at the old distal point ...
+        const glm::dvec3 p1 = after[static_cast<std::size_t>(c)].translation;
+        const glm::dvec3 new_distal = *Distal(model, children, after, c);
+        const glm::dvec3 want = glm::normalize(*old_distal - p1), got = glm::normalize(new_distal - p1);
+        CHECK(glm::length(glm::cross(want, got)) < 1e-6);
+        CHECK(glm::dot(want, got) > 0);
+        // ... by a swing: the segment's axis across that direction turned
+        // only as much as the direction did (no roll about it).
+        const glm::dvec3 d0 = glm::normalize(*old_distal - before[static_cast<std::size_t>(c)].translation);
+        CHECK(AngleBetween(r0, r1) == Approx(std::acos(std::clamp(glm::dot(d0, got), -1.0, 1.0))).margin(1e-6));
+      }
+      // Nothing above the moved segment changed.
+      for (std::size_t d = 0; d < pose.dof.size(); ++d) {
+        const int owner = d < 6 ? 0 : 1 + static_cast<int>(d - 6) / 3;
+        if (static_cast<int>(d) != dof && !Below(model, owner, seg)) CHECK(moved->dof[d] == pose.dof[d]);
+      }
+    }
+  }
+  CHECK(tried > 40);
+}
+
+TEST_CASE("an aimed root twist turns the pelvis and keeps the knees, ankles and toes in place") {
+  const body::BodyModel& model = Adult();
+  const AimedMoves moves(model);
+  body::Pose pose = body::ZeroPose(model);
+  pose.dof[2] = 1.0;
+  for (const char* knee : {"l_knee_flexion", "r_knee_flexion"})  // off their limit: free to re-aim either way
+    pose.dof[static_cast<std::size_t>(body::FindDof(model, knee))] = 20.0;
+  const int twist = body::FindDof(model, "root_twist");
+  const std::optional<body::Pose> moved = moves.Move(pose, twist, 4.0);
+  REQUIRE(moved);
+  const std::vector<Rigid3> before = body::SegmentTransforms(model, pose), after = body::SegmentTransforms(model, *moved);
+  for (const char* name : {"l_thigh", "r_thigh", "l_shank", "r_shank", "l_foot", "r_foot"}) {
+    INFO(name);
+    const std::size_t s = static_cast<std::size_t>(model.FindSegment(name));
+    const double moved_by = glm::length(after[s].translation - before[s].translation);
+    if (std::string(name).find("thigh") != std::string::npos) CHECK(moved_by > 0.002);  // the hip centres move ...
+    else CHECK(moved_by < 0.0005);  // ... the knees and ankles hardly (second order)
+  }
+  // A plain twist would have turned every segment by 4 degrees; the thorax keeps its orientation.
+  const std::size_t thorax = static_cast<std::size_t>(model.FindSegment("thorax"));
+  CHECK(AngleBetween(before[thorax].rotation, after[thorax].rotation) < body::Radians(0.5));
+}
+
+TEST_CASE("aimed moves: not for leaves or subtrees the search may not change, nor out of the limits") {
+  const body::BodyModel& model = Adult();
+  const AimedMoves moves(model);
+  std::vector<bool> allowed(static_cast<std::size_t>(model.DofCount()), true);
+  const body::Pose zero = body::ZeroPose(model);
+  CHECK(moves.Applicable(0, allowed));  // root_x: the pelvis shifts, the limbs re-aimed
+  const int wrist = body::FindDof(model, "l_wrist_flexion");  // the hand has nothing below
+  CHECK_FALSE(moves.Applicable(wrist, allowed));
+  CHECK_FALSE(moves.Move(zero, wrist, 1.0));
+  const int shoulder = body::FindDof(model, "l_shoulder_flexion");
+  CHECK(moves.Applicable(shoulder, allowed));
+  allowed[static_cast<std::size_t>(wrist + 1)] = false;  // a joint below it is not the search's
+  CHECK_FALSE(moves.Applicable(shoulder, allowed));
+  CHECK_FALSE(moves.Applicable(0, allowed));
+  body::Pose at_limit = zero;
+  at_limit.dof[static_cast<std::size_t>(shoulder)] = body::DofLimits(model)[static_cast<std::size_t>(shoulder)].max;
+  CHECK_FALSE(moves.Move(at_limit, shoulder, 1.0));
+}
+
 TEST_CASE("JointGrid: flexion x abduction around the pose, within the limits, the rest unchanged") {
   const body::BodyModel& model = Adult();
   body::Pose pose = body::ZeroPose(model);

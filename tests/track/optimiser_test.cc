@@ -225,5 +225,62 @@ TEST_CASE("single-variable search with isolated moves follows a coupled valley t
   CHECK(isolated.score < plain.score);
 }
 
+// f = (twist - 10)^2 + 1e6 sum |p - p0|^2 over the knees, ankles and toes
+// (m^2): the pelvis must turn 10 deg while the legs' distal points stay
+// where they are, which a plain twist (the legs turn with it) or an isolated
+// one (they are carried sideways with the hip centres) does not give: one
+// aimed move of root_twist.
+class TwistWithLegsPlanted final : public Objective {
+ public:
+  TwistWithLegsPlanted(const body::BodyModel& model, const body::Pose& start)
+      : Objective(model), twist_(body::FindDof(model, "root_twist")) {
+    const std::vector<body::PointDef> defs = body::PointDefs(model);
+    for (std::size_t i = 0; i < defs.size(); ++i)
+      for (const char* name : {"l_knee", "r_knee", "l_ankle", "r_ankle", "l_foot_tip", "r_foot_tip"})
+        if (defs[i].name == name) points_.push_back(i);
+    planted_ = body::JointCentres(model, start);
+  }
+
+ protected:
+  std::vector<double> DoEvaluate(std::span<const body::Pose> poses, std::uint64_t, int, const body::Pose*) override {
+    std::vector<double> out;
+    for (const body::Pose& p : poses) {
+      const double t = p.dof[static_cast<std::size_t>(twist_)];
+      const std::vector<glm::dvec3> now = body::JointCentres(model(), p);
+      double f = (t - 10) * (t - 10);
+      for (std::size_t i : points_) f += 1e6 * glm::dot(now[i] - planted_[i], now[i] - planted_[i]);
+      out.push_back(f);
+    }
+    return out;
+  }
+
+ private:
+  int twist_;
+  std::vector<std::size_t> points_;
+  std::vector<glm::dvec3> planted_;
+};
+
+TEST_CASE("single-variable search with aimed moves turns the pelvis with the legs planted") {
+  const body::BodyModel& model = testing::AdultModel();
+  body::Pose start = body::ZeroPose(model);
+  start.dof[2] = 1.0;
+  for (const char* knee : {"l_knee_flexion", "r_knee_flexion"}) start.dof[static_cast<std::size_t>(body::FindDof(model, knee))] = 20.0;
+  SearchProblem problem;
+  for (int d = 3; d < model.DofCount(); ++d) problem.dofs.push_back(d);  // every angle (aimed moves re-solve the legs)
+  problem.steps.assign(problem.dofs.size(), 2.0);
+  TwistWithLegsPlanted plain_objective(model, start), isolated_objective(model, start), aimed_objective(model, start);
+  const SearchResult plain = SingleVariableSearch(plain_objective, problem, start);
+  const SearchResult isolated = SingleVariableSearch(isolated_objective, problem, start, SingleOptions{true, false});
+  const SearchResult aimed = SingleVariableSearch(aimed_objective, problem, start, SingleOptions{false, true});
+  const std::size_t twist = static_cast<std::size_t>(body::FindDof(model, "root_twist"));
+  INFO("twist: plain " << plain.pose.dof[twist] << " (" << plain.score << "), isolated " << isolated.pose.dof[twist]
+                       << " (" << isolated.score << "), aimed " << aimed.pose.dof[twist] << " (" << aimed.score << ")");
+  CHECK(std::abs(aimed.pose.dof[twist] - 10.0) < 1.0);  // the legs' lengths: the planted points move at second order
+  CHECK(std::abs(plain.pose.dof[twist] - 10.0) > 5.0);
+  CHECK(std::abs(isolated.pose.dof[twist] - 10.0) > 5.0);
+  CHECK(plain.score > 10 * aimed.score);
+  CHECK(isolated.score > 10 * aimed.score);
+}
+
 }  // namespace
 }  // namespace ellitrack::track

@@ -77,6 +77,7 @@ pairs = true
 dofs = ["l_wrist", "r_elbow"]
 segments = ["r_forearm"]
 isolated = true
+aimed = true
 scan = ["r_forearm", "l_hand"]
 scan_rotation = true
 scan_step_deg = 15
@@ -111,6 +112,8 @@ scan_range_deg = 45
   CHECK_FALSE(s.stages[0].isolated);
   CHECK(s.stages[0].scan.empty());
   CHECK(s.stages[1].isolated);
+  CHECK_FALSE(s.stages[0].aimed);
+  CHECK(s.stages[1].aimed);
   CHECK(s.stages[1].scan == std::vector<int>{model.FindSegment("r_forearm"), model.FindSegment("l_hand")});
   CHECK_FALSE(s.stages[0].scan_rotation);  // the default
   CHECK(s.stages[1].scan_rotation);
@@ -189,6 +192,7 @@ TEST_CASE("FormatSchedule writes what ParseScheduleText reads back") {
   s.rounds[1].stages = {"legs", "root \"quoted\""};
   s.branch_check = true;        // not the defaults, so that the round trip shows
   s.stages[2].scan_rotation = true;
+  s.stages[3].aimed = !s.stages[3].aimed;
   const std::string text = FormatSchedule(s, model);
   INFO(text);
   const Schedule back = ParseScheduleText(text, model, "formatted");
@@ -215,6 +219,7 @@ TEST_CASE("FormatSchedule writes what ParseScheduleText reads back") {
     CHECK(back.stages[k].step_deg == s.stages[k].step_deg);
     CHECK(back.stages[k].pairs == s.stages[k].pairs);
     CHECK(back.stages[k].isolated == s.stages[k].isolated);
+    CHECK(back.stages[k].aimed == s.stages[k].aimed);
     CHECK(back.stages[k].scan == s.stages[k].scan);
     CHECK(back.stages[k].scan_rotation == s.stages[k].scan_rotation);
     CHECK(back.stages[k].scan_step_deg == s.stages[k].scan_step_deg);
