@@ -153,6 +153,7 @@ Schedule DefaultSchedule(const body::BodyModel& model) {
     st.name = def.name;
     st.pairs = def.pairs;
     st.isolated = def.all;
+    st.aimed = def.all;
     for (const char* seg : def.scan) st.scan.push_back(SegmentOrThrow(model, seg));
     if (def.root) st.dofs = {0, 1, 2, 3, 4, 5};
     if (def.all)
