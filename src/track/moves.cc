@@ -49,6 +49,16 @@ std::array<double, 3> NearestAngles(const body::Joint& joint, const glm::dmat3& 
   return da < dq ? second : best;
 }
 
+// Whether every joint DoF of `segments` is allowed (per DoF, true = may change).
+bool JointsAllowed(const std::vector<int>& segments, const std::vector<bool>& allowed) {
+  for (int c : segments)
+    for (int a = 0; a < body::kAnglesPerJoint; ++a) {
+      const std::size_t d = static_cast<std::size_t>(body::JointDofIndex(c) + a);
+      if (d >= allowed.size() || !allowed[d]) return false;
+    }
+  return true;
+}
+
 // The smallest rotation turning direction `from` into direction `to`
 // (neither need be unit; identity when either is zero or they are parallel).
 glm::dmat3 SwingBetween(const glm::dvec3& from, const glm::dvec3& to) {
@@ -71,12 +81,7 @@ IsolatedMoves::IsolatedMoves(const body::BodyModel& model)
 bool IsolatedMoves::Applicable(int dof, const std::vector<bool>& allowed) const {
   const int s = SegmentOfDof(dof);
   if (s < 0 || s >= model_.SegmentCount() || children_[static_cast<std::size_t>(s)].empty()) return false;
-  for (int c : children_[static_cast<std::size_t>(s)])
-    for (int a = 0; a < body::kAnglesPerJoint; ++a) {
-      const std::size_t d = static_cast<std::size_t>(body::JointDofIndex(c) + a);
-      if (d >= allowed.size() || !allowed[d]) return false;
-    }
-  return true;
+  return JointsAllowed(children_[static_cast<std::size_t>(s)], allowed);
 }
 
 std::optional<body::Pose> IsolatedMoves::Move(const body::Pose& pose, int dof, double delta) const {
@@ -121,12 +126,7 @@ AimedMoves::AimedMoves(const body::BodyModel& model)
 bool AimedMoves::Applicable(int dof, const std::vector<bool>& allowed) const {
   const int s = dof < body::kRootDofCount ? 0 : SegmentOfDof(dof);
   if (dof < 0 || s >= model_.SegmentCount() || descendants_[static_cast<std::size_t>(s)].empty()) return false;
-  for (int c : descendants_[static_cast<std::size_t>(s)])
-    for (int a = 0; a < body::kAnglesPerJoint; ++a) {
-      const std::size_t d = static_cast<std::size_t>(body::JointDofIndex(c) + a);
-      if (d >= allowed.size() || !allowed[d]) return false;
-    }
-  return true;
+  return JointsAllowed(descendants_[static_cast<std::size_t>(s)], allowed);
 }
 
 std::optional<body::Pose> AimedMoves::Move(const body::Pose& pose, int dof, double delta) const {
