@@ -112,12 +112,11 @@ std::optional<body::Pose> IsolatedMoves::Move(const body::Pose& pose, int dof, d
 AimedMoves::AimedMoves(const body::BodyModel& model)
     : model_(model),
       children_(body::ChildrenOf(model)),
-      order_(body::TopologicalOrder(model)),
       descendants_(static_cast<std::size_t>(model.SegmentCount())),
       limits_(body::DofLimits(model)) {
   // A segment's descendants in topological order: walk the order once per
   // ancestor of each segment.
-  for (int c : order_)
+  for (int c : body::TopologicalOrder(model))
     for (int a = model.segments[static_cast<std::size_t>(c)].parent; a >= 0;
          a = model.segments[static_cast<std::size_t>(a)].parent)
       descendants_[static_cast<std::size_t>(a)].push_back(c);

@@ -66,14 +66,15 @@ class AimedMoves {
 
   // `pose` with DoF `dof` changed by `delta` (metres for root_x/y/z, else
   // degrees) and the descendants' joints re-solved (the solution nearest
-  // their current angles). nullopt when not applicable, or when a changed
-  // value would leave its limits.
+  // their current angles; a joint that would pass its limits takes the
+  // nearest rotation inside them, body::NearestJointAngles, so that segment
+  // points near, not at, its distal point). nullopt when not applicable, or
+  // when the moved DoF would leave its limits.
   std::optional<body::Pose> Move(const body::Pose& pose, int dof, double delta) const;
 
  private:
   const body::BodyModel& model_;
   std::vector<std::vector<int>> children_;
-  std::vector<int> order_;                   // topological
   std::vector<std::vector<int>> descendants_;  // per segment, topological order, itself excluded
   std::vector<body::Limits> limits_;
 };
