@@ -49,6 +49,16 @@ std::array<double, 3> NearestAngles(const body::Joint& joint, const glm::dmat3& 
   return da < dq ? second : best;
 }
 
+// `pose` with DoF `dof` changed by `delta`; nullopt when that leaves its limits.
+std::optional<body::Pose> WithDofMoved(const body::Pose& pose, int dof, double delta,
+                                       const std::vector<body::Limits>& limits) {
+  const std::size_t d = static_cast<std::size_t>(dof);
+  body::Pose out = pose;
+  out.dof[d] += delta;
+  if (!limits[d].Contains(out.dof[d])) return std::nullopt;
+  return out;
+}
+
 // Whether every joint DoF of `segments` is allowed (per DoF, true = may change).
 bool JointsAllowed(const std::vector<int>& segments, const std::vector<bool>& allowed) {
   for (int c : segments)
@@ -87,10 +97,9 @@ bool IsolatedMoves::Applicable(int dof, const std::vector<bool>& allowed) const 
 std::optional<body::Pose> IsolatedMoves::Move(const body::Pose& pose, int dof, double delta) const {
   const int s = SegmentOfDof(dof);
   if (s < 0 || s >= model_.SegmentCount() || children_[static_cast<std::size_t>(s)].empty()) return std::nullopt;
-  const std::size_t d = static_cast<std::size_t>(dof);
-  body::Pose out = pose;
-  out.dof[d] += delta;
-  if (!limits_[d].Contains(out.dof[d])) return std::nullopt;
+  std::optional<body::Pose> moved = WithDofMoved(pose, dof, delta, limits_);
+  if (!moved) return std::nullopt;
+  body::Pose& out = *moved;
   const std::vector<Rigid3> before = body::SegmentTransforms(model_, pose);
   const std::vector<Rigid3> after = body::SegmentTransforms(model_, out);
   const glm::dmat3 seg_from_world = glm::transpose(after[static_cast<std::size_t>(s)].rotation);
@@ -106,7 +115,7 @@ std::optional<body::Pose> IsolatedMoves::Move(const body::Pose& pose, int dof, d
       out.dof[first + a] = q[a];
     }
   }
-  return out;
+  return moved;
 }
 
 AimedMoves::AimedMoves(const body::BodyModel& model)
@@ -131,10 +140,9 @@ bool AimedMoves::Applicable(int dof, const std::vector<bool>& allowed) const {
 std::optional<body::Pose> AimedMoves::Move(const body::Pose& pose, int dof, double delta) const {
   const int s = dof < body::kRootDofCount ? 0 : SegmentOfDof(dof);
   if (dof < 0 || s >= model_.SegmentCount() || descendants_[static_cast<std::size_t>(s)].empty()) return std::nullopt;
-  const std::size_t d = static_cast<std::size_t>(dof);
-  body::Pose out = pose;
-  out.dof[d] += delta;
-  if (!limits_[d].Contains(out.dof[d])) return std::nullopt;
+  std::optional<body::Pose> moved = WithDofMoved(pose, dof, delta, limits_);
+  if (!moved) return std::nullopt;
+  body::Pose& out = *moved;
   const std::vector<Rigid3> before = body::SegmentTransforms(model_, pose);
   // world_from_segment after the move: the moved segment's from the changed
   // DoF alone, the descendants' as chosen below (parents first).
@@ -162,7 +170,7 @@ std::optional<body::Pose> AimedMoves::Move(const body::Pose& pose, int dof, doub
     for (std::size_t a = 0; a < 3; ++a) out.dof[first + a] = limits_[first + a].Clamp(body::Degrees(q[a]));
     now.rotation = parent.rotation * body::JointRotation(seg.joint, q);
   }
-  return out;
+  return moved;
 }
 
 std::vector<body::Pose> JointGrid(const body::BodyModel& model, const body::Pose& pose, int segment, double step_deg,
