@@ -14,6 +14,7 @@
 #include "track/refine.h"
 #include "track/refine_journal.h"
 #include "track/run.h"
+#include "track/prediction.h"
 #include "track/run_support.h"
 #include "track/session_inputs.h"
 
@@ -134,6 +135,19 @@ bool BetweenNeighbours(const std::vector<int>& frames, std::size_t i) {
   return i > 0 && i + 1 < frames.size() && frames[i - 1] + 1 == frames[i] && frames[i + 1] == frames[i] + 1;
 }
 
+// The backward pass's history of row i, oldest first: the kept estimates of
+// the next two rows of its run of consecutive frames (fewer at the run's
+// end), as PredictPose takes them with time reversed.
+std::vector<body::Pose> BackwardHistory(const std::vector<int>& frames, const std::vector<body::Pose>& kept,
+                                        std::size_t i) {
+  std::vector<body::Pose> history;
+  if (i + 1 < frames.size() && frames[i + 1] == frames[i] + 1) {
+    if (i + 2 < frames.size() && frames[i + 2] == frames[i] + 2) history.push_back(kept[i + 2]);
+    history.push_back(kept[i + 1]);
+  }
+  return history;
+}
+
 // The journal's entry `k`, which must be row `index` of pass `pass` of
 // refinement `variant` (a resumed run replays the entries in run order).
 const JournalEntry& ExpectedEntry(const RefineJournal& journal, const std::string& path, std::size_t k, int variant,
@@ -169,7 +183,8 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   const SourceRows source_rows = ReadSourceRows(s, source, in.frame_count());
   const std::vector<int>& frames = source_rows.frames;
   const std::vector<double>& times = source_rows.times;
-  const Estimates& initial = source_rows.initial;
+  Estimates initial = source_rows.initial;  // the backward pass replaces it with its kept estimates
+  const bool backward = options.backward.value_or(s.refine.backward);
   const std::size_t rows = frames.size();
   RefineSummary summary;
   summary.out_dir = (fs::path(dir) / "refined").string();
@@ -183,7 +198,8 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   const fs::path out = fs::path(dir) / "refined";
   fs::create_directories(out);
   const std::string journal_path = (out / "journal.jsonl").string();
-  const nlohmann::json header = JournalHeader(s, in, source, rows, passes, variants, options.skip_unchanged);
+  nlohmann::json header = JournalHeader(s, in, source, rows, passes, variants, options.skip_unchanged);
+  header["backward"] = backward;
   const bool resume = options.resume && fs::exists(journal_path);
   if (options.resume && !resume) Warn(options.warn, {journal_path + ": no journal to resume; refining from the first pass"});
   if (!resume)
@@ -202,6 +218,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
                            {"passes", passes},
                            {"first_round", s.refine.first_round},
                            {"smoothness", variants},
+                           {"backward", backward},
                            {"schedule", s.schedule_text}}},
                          {"device", summary.device},
                          {"passes", nlohmann::json::array()}};
@@ -234,7 +251,76 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
     io::WriteFileAtomically((out / "summary.json").string(), json.dump(2) + "\n");
   };
 
-  const int total_passes = passes * static_cast<int>(variants.size());
+  const int first_pass = backward ? 1 : 0;  // progress counts the backward pass as pass 1
+  const int total_passes = first_pass + passes * static_cast<int>(variants.size());
+  // One pass's bookkeeping: the estimates it leaves, its records, the rows it improved.
+  struct PassState {
+    Estimates next;
+    nlohmann::json per_frame = nlohmann::json::array();
+    int improved = 0;
+  };
+  // Row i of pass `pass` of refinement `v` from the journal, when the
+  // interrupted run had done it; false when it must be searched.
+  auto replay = [&](int v, int pass, std::size_t i, PassState& st) {
+    if (replayed >= journal.entries().size()) return false;
+    const JournalEntry& e = ExpectedEntry(journal, journal_path, replayed, v, pass, static_cast<int>(i));
+    st.next.poses[i] = body::Pose{e.pose};
+    st.next.scores[i] = e.score;
+    st.next.sensitivity[i] = e.sensitivity;
+    st.improved += e.improved ? 1 : 0;
+    st.per_frame.push_back(e.record);
+    ++replayed;
+    ++summary.resumed;
+    return true;
+  };
+  // Row i's outcome `r` (searched or skipped): kept, recorded, journaled.
+  auto record = [&](int v, int pass, std::size_t i, bool searched, const RefinedFrame& r, PassState& st) {
+    st.next.poses[i] = r.result.pose;
+    st.next.scores[i] = r.result.score;
+    st.next.sensitivity[i] = r.result.sensitivity;
+    st.improved += r.improved ? 1 : 0;
+    const nlohmann::json rec = {{"frame", frames[i]},
+                                {"searched", searched},
+                                {"previous_score", r.previous_score},
+                                {"score", r.result.score},
+                                {"improved", r.improved},
+                                {"evaluations", r.result.evaluations},
+                                {"wall_s", r.result.wall_s}};
+    journal.Append({v, pass, static_cast<int>(i), r.result.pose.dof, r.result.sensitivity, rec});
+    st.per_frame.push_back(rec);
+  };
+  auto stop_requested = [&]() { return options.stop && options.stop->load(); };
+
+  // The backward pass (journal: refinement 0, pass 0, rows last to first).
+  if (backward && rows > 0 && !stop_requested()) {
+    PassState st{initial};
+    FramePrefetcher prefetch(in, frames.back() + 1);
+    for (std::size_t k = rows; k-- > 0;) {
+      if (replay(0, 0, k, st)) continue;
+      // Started like a forward frame, with time reversed: extrapolated from
+      // the two later rows' kept estimates (the run's last row: its own),
+      // the later row's estimate also hedged (TrackSequence).
+      const std::vector<body::Pose> history = BackwardHistory(frames, st.next.poses, k);
+      const body::Pose start = PredictPose(s.model, history, initial.poses[k], s.prediction);
+      TrackOptions frame_track = track;
+      if (history.size() >= 2) frame_track.alternatives.push_back(history.back());
+      engine.engine->SetImages(prefetch.Get(frames[k], k > 0 ? frames[k - 1] : -1));
+      record(0, 0, k, true, RefineFrame(*engine.engine, s.model, s.schedule, start, initial.poses[k], frame_track), st);
+      if (options.progress)
+        options.progress({1, total_passes, static_cast<int>(rows - k), static_cast<int>(rows), SecondsSince(start_time)});
+      if (stop_requested() && k > 0) {
+        summary.interrupted = true;
+        break;
+      }
+    }
+    if (!summary.interrupted) {
+      initial = std::move(st.next);
+      json["passes"].push_back({{"pass", 0}, {"backward", true}, {"improved", st.improved}, {"frames", st.per_frame}});
+      write_files(initial);
+      summary.backward_improved = st.improved;
+    }
+  }
+
   for (std::size_t v = 0; v < variants.size() && !summary.interrupted; ++v) {
     const double smoothness = variants[v];
     Estimates cur = initial;
@@ -244,7 +330,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
     // ended last time, which its estimate already is or beats.
     std::vector<body::Pose> previous_starts;
     for (int pass = 1; pass <= passes; ++pass) {
-      if (options.stop && options.stop->load()) {
+      if (stop_requested()) {
         summary.interrupted = true;
         break;
       }
@@ -253,23 +339,10 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
       std::vector<bool> search(rows, true);
       if (options.skip_unchanged)
         for (std::size_t i = 0; i < previous_starts.size(); ++i) search[i] = starts[i].dof != previous_starts[i].dof;
-      Estimates next = cur;
-      nlohmann::json per_frame = nlohmann::json::array();
-      int improved = 0;
+      PassState st{cur};
       FramePrefetcher prefetch(in, frames.empty() ? 0 : frames.back() + 1);
       for (std::size_t i = 0; i < rows; ++i) {
-        if (replayed < journal.entries().size()) {  // done before the interruption
-          const JournalEntry& e = ExpectedEntry(journal, journal_path, replayed, static_cast<int>(v), pass,
-                                                static_cast<int>(i));
-          next.poses[i] = body::Pose{e.pose};
-          next.scores[i] = e.score;
-          next.sensitivity[i] = e.sensitivity;
-          improved += e.improved ? 1 : 0;
-          per_frame.push_back(e.record);
-          ++replayed;
-          ++summary.resumed;
-          continue;
-        }
+        if (replay(static_cast<int>(v), pass, i, st)) continue;  // done before the interruption
         // Skipped: the estimate and its sensitivity stay, as a search would leave them.
         RefinedFrame r;
         r.result.pose = cur.poses[i];
@@ -284,37 +357,25 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
             frame_track.score.prior = SmoothnessPrior(s.model, starts[i], smoothness);
           r = RefineFrame(*engine.engine, s.model, schedule, starts[i], cur.poses[i], frame_track);
         }
-        next.poses[i] = r.result.pose;
-        next.scores[i] = r.result.score;
-        next.sensitivity[i] = r.result.sensitivity;
-        improved += r.improved ? 1 : 0;
-        const nlohmann::json record = {{"frame", frames[i]},
-                                       {"searched", static_cast<bool>(search[i])},
-                                       {"previous_score", r.previous_score},
-                                       {"score", r.result.score},
-                                       {"improved", r.improved},
-                                       {"evaluations", r.result.evaluations},
-                                       {"wall_s", r.result.wall_s}};
-        journal.Append({static_cast<int>(v), pass, static_cast<int>(i), r.result.pose.dof, r.result.sensitivity, record});
-        per_frame.push_back(record);
+        record(static_cast<int>(v), pass, i, search[i], r, st);
         if (options.progress)
-          options.progress({pass_number, total_passes, static_cast<int>(i) + 1, static_cast<int>(rows),
+          options.progress({first_pass + pass_number, total_passes, static_cast<int>(i) + 1, static_cast<int>(rows),
                             SecondsSince(start_time)});
-        if (options.stop && options.stop->load() && i + 1 < rows) {  // a finished pass is still written
+        if (stop_requested() && i + 1 < rows) {  // a finished pass is still written
           summary.interrupted = true;
           break;
         }
       }
       if (summary.interrupted) break;
       previous_starts = starts;
-      cur = std::move(next);
+      cur = std::move(st.next);
       json["passes"].push_back({{"pass", pass_number},
                                 {"refinement", v},
                                 {"smoothness", smoothness},
-                                {"improved", improved},
-                                {"frames", per_frame}});
+                                {"improved", st.improved},
+                                {"frames", st.per_frame}});
       write_files(cur);
-      summary.improved.push_back(improved);
+      summary.improved.push_back(st.improved);
       ++summary.passes;
     }
     if (!summary.interrupted && passes > 0) finished.push_back(std::move(cur));

@@ -83,7 +83,8 @@ void ParsePrediction(const Fields& f, Session& s) {
 
 // After the schedule: first_round must be one of its rounds.
 void ParseRefine(const Fields& f, Session& s) {
-  f.CheckKeys({"passes", "first_round", "smoothness"});
+  f.CheckKeys({"passes", "first_round", "smoothness", "backward"});
+  s.refine.backward = f.Bool("backward").value_or(s.refine.backward);
   if (const auto values = f.Numbers("smoothness")) {
     for (double v : *values)
       if (!(v >= 0) || !std::isfinite(v)) f.Fail("smoothness", "values must be finite and >= 0");

@@ -1,6 +1,6 @@
 # End-to-end tests of the ellitrack binary: `track` and `render` on a
 # synthetic session written to a temp dir (tests/track/session_fixture.h).
-ellitrack_add_test(app track_cli SOURCES track_cli_test.cc LIBS ellitrack_track)
+ellitrack_add_test(app track_cli SOURCES track_cli_test.cc LIBS ellitrack_track nlohmann_json::nlohmann_json)
 add_dependencies(test_app_track_cli ellitrack)
 target_include_directories(test_app_track_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/track)
 target_compile_definitions(test_app_track_cli PRIVATE ELLITRACK_BIN="$<TARGET_FILE:ellitrack>")

@@ -34,6 +34,7 @@ TEST_CASE("refine: every frame searched again, kept only when it scores better, 
   ro.dir = three;
   ro.passes = 2;
   ro.smoothness = {0.0};  // one refinement
+  ro.backward = false;    // the refinement passes alone (the backward pass: its own test below)
   std::vector<RefineProgress> seen;
   ro.progress = [&](const RefineProgress& p) { seen.push_back(p); };
   const RefineSummary rs = RunRefine(s, ro);
@@ -138,6 +139,7 @@ TEST_CASE("refine with several smoothness values: per frame the lowest image sco
     ro.dir = d;
     ro.passes = 2;
     ro.smoothness = sets[k];
+    ro.backward = false;
     const RefineSummary r = RunRefine(s, ro);
     CHECK(r.passes == 2 * static_cast<int>(sets[k].size()));
     results.push_back(io::ReadPoseCsv(d + "/refined/pose.csv"));
@@ -165,6 +167,102 @@ TEST_CASE("refine with several smoothness values: per frame the lowest image sco
   CHECK_THROWS_AS(RunRefine(s, bad), InvalidArgument);
 }
 
+TEST_CASE("refine's backward pass: rows tracked again from the last, each from the two after it, and resumable") {
+  test_support::TempDir dir;
+  const std::string path = testing::WriteSessionFixture(dir.path(), {.frames = 3, .output = "montage = false\n"});
+  const Session s = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
+  REQUIRE(s.refine.backward);  // the default
+  // A forward track that lost frame 0 (the pelvis 0.6 m away, the arms 40
+  // degrees off) and holds the truth in frames 1 and 2. The motion is linear
+  // in time, so extrapolating frames 2 and 1 backwards gives frame 0's truth.
+  const body::Pose truth0 = testing::TruePose(s.model, 0);
+  body::Pose lost = truth0;
+  testing::Set(s.model, lost, "root_x", truth0.dof[0] + 0.6);
+  for (const char* arm : {"l_shoulder_abduction", "r_shoulder_abduction"})
+    testing::Set(s.model, lost, arm, truth0.dof[static_cast<std::size_t>(body::FindDof(s.model, arm))] + 40.0);
+  const std::string fwd = dir.File("fwd");
+  fs::create_directories(fwd);
+  {
+    io::PoseCsvWriter w(fwd + "/pose.csv", body::DofNames(s.model));
+    w.Write(0, 0.0, lost.dof, 0.0);
+    for (int f = 1; f < 3; ++f) w.Write(f, f / 25.0, testing::TruePose(s.model, f).dof, 0.0);
+  }
+  const std::string copy = dir.File("copy");
+  fs::create_directories(copy);
+  fs::copy_file(fwd + "/pose.csv", copy + "/pose.csv");
+  auto root_x_error = [&](const std::string& d) {
+    return std::abs(io::ReadPoseCsv(d + "/refined/pose.csv").rows[0].dof[0] - truth0.dof[0]);
+  };
+
+  // Control: a refinement pass alone starts the first row from its own estimate and stays lost.
+  RefineRunOptions control;
+  control.dir = copy;
+  control.passes = 1;
+  control.smoothness = {0.0};
+  control.backward = false;
+  RunRefine(s, control);
+  CHECK(root_x_error(copy) > 0.3);
+
+  RefineRunOptions ro;
+  ro.dir = fwd;
+  ro.passes = 0;  // the backward pass alone
+  std::vector<RefineProgress> seen;
+  ro.progress = [&](const RefineProgress& p) { seen.push_back(p); };
+  const RefineSummary rs = RunRefine(s, ro);
+  CHECK_FALSE(rs.interrupted);
+  CHECK(rs.passes == 0);
+  CHECK(rs.backward_improved >= 1);
+  CHECK(rs.validation_messages.empty());
+  REQUIRE(seen.size() == 3);
+  CHECK(seen.back().pass == 1);
+  CHECK(seen.back().passes == 1);
+  CHECK(seen.back().done == 3);
+  CHECK(root_x_error(fwd) < 0.01);
+  const io::PoseTable kept = io::ReadPoseCsv(fwd + "/refined/pose.csv");
+  REQUIRE(kept.rows.size() == 3);
+  const nlohmann::json rj = nlohmann::json::parse(ReadFile(fwd + "/refined/summary.json"));
+  CHECK(rj["settings"]["backward"].get<bool>());
+  REQUIRE(rj["passes"].size() == 1);
+  const nlohmann::json& pass = rj["passes"][0];
+  CHECK(pass["pass"].get<int>() == 0);
+  CHECK(pass["backward"].get<bool>());
+  CHECK(pass["improved"].get<int>() == rs.backward_improved);
+  REQUIRE(pass["frames"].size() == 3);
+  for (int k = 0; k < 3; ++k) {  // visited last to first, each searched, kept only when it scores better
+    const nlohmann::json& fr = pass["frames"][static_cast<std::size_t>(k)];
+    INFO("visit " << k);
+    CHECK(fr["frame"].get<int>() == 2 - k);
+    CHECK(fr["searched"].get<bool>());
+    CHECK(fr["score"].get<double>() <= fr["previous_score"].get<double>());
+    CHECK(kept.rows[static_cast<std::size_t>(2 - k)].score == fr["score"].get<double>());
+  }
+  CHECK(pass["frames"][2]["improved"].get<bool>());  // frame 0 found again
+  const std::vector<std::string> whole = {ReadFile(fwd + "/refined/pose.csv"), ReadFile(fwd + "/refined/joints.csv")};
+
+  // Stopped after two rows: no files, the journal holds both; resumed: the same files.
+  std::atomic<bool> stop{false};
+  RefineRunOptions stopped = ro;
+  stopped.stop = &stop;
+  stopped.progress = [&](const RefineProgress& p) { stop = p.pass == 1 && p.done == 2; };
+  const RefineSummary cut = RunRefine(s, stopped);
+  CHECK(cut.interrupted);
+  CHECK(cut.backward_improved == -1);
+  CHECK_FALSE(fs::exists(fwd + "/refined/pose.csv"));
+  std::size_t lines = 0;
+  for (char c : ReadFile(fwd + "/refined/journal.jsonl")) lines += c == '\n' ? 1 : 0;
+  CHECK(lines == 1 + 2);
+  RefineRunOptions again = ro;
+  again.progress = {};
+  again.resume = true;
+  again.backward = false;  // a journal of a run with the backward pass, resumed without it
+  CHECK_THROWS_WITH(RunRefine(s, again), Catch::Matchers::Contains("journal.jsonl: line 1: backward"));
+  again.backward.reset();
+  const RefineSummary resumed = RunRefine(s, again);
+  CHECK(resumed.resumed == 2);
+  CHECK(resumed.backward_improved == rs.backward_improved);
+  CHECK(std::vector<std::string>{ReadFile(fwd + "/refined/pose.csv"), ReadFile(fwd + "/refined/joints.csv")} == whole);
+}
+
 TEST_CASE("refine --resume: an interrupted run continues from its journal and ends with the same files") {
   test_support::TempDir dir;
   const std::string path = testing::WriteSessionFixture(dir.path(), {.frames = 3, .output = "montage = false\n"});
@@ -179,6 +277,7 @@ TEST_CASE("refine --resume: an interrupted run continues from its journal and en
   RefineRunOptions ro;
   ro.passes = 2;
   ro.smoothness = {0.0, 0.1};  // two refinements of two passes: 12 frame visits
+  ro.backward = false;         // (the backward pass's resume: its own test)
   ro.dir = whole;
   const RefineSummary reference = RunRefine(s, ro);
   REQUIRE(reference.passes == 4);
