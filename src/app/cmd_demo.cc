@@ -1,6 +1,6 @@
 // `ellitrack demo [--out DIR] [--motion NAME|CSV] [--scene TOML] [--scale S]
 //  [--frames A:B] [--noise SIGMA] [--blur PX] [--passes N] [--smoothness A,B,..]
-//  [--no-backward] [--device NAME] [--quiet]`:
+//  [--sweeps N] [--device NAME] [--quiet]`:
 // the README's main job, on embedded data only. Renders a motion (default
 // the paper's half-twisting somersault, assets/motions) of the mismatched
 // target body into the paper's three cameras (assets/scenes/paper.toml) with
@@ -46,7 +46,7 @@ struct DemoArgs {
   double scale = 1.0, noise = 2.0, blur = 0.5;
   int passes = -1;  // refinement passes; < 0: the session's default
   std::vector<double> smoothness;  // one refinement per value; empty: the session's default
-  bool no_backward = false;        // skip the refinement's backward pass
+  int sweeps = -1;                 // tracking sweeps before the refinements; < 0: the session's default
   bool quiet = false;
 };
 
@@ -132,13 +132,15 @@ void Run(const DemoArgs& a) {
   rr.device = a.device;
   rr.warn = PrintWarning;
   if (show) rr.progress = PrintRefineProgress;
-  if (a.no_backward) rr.backward = false;
+  rr.sweeps = a.sweeps;
   const int passes = a.passes >= 0 ? a.passes : session.refine.passes;
-  const bool backward = rr.backward.value_or(session.refine.backward);
+  const int sweeps = a.sweeps >= 0 ? a.sweeps : session.refine.sweeps;
   const std::size_t refinements = a.smoothness.empty() ? session.refine.smoothness.size() : a.smoothness.size();
-  if (!a.quiet && (passes > 0 || backward)) {
+  if (!a.quiet && (passes > 0 || sweeps > 0)) {
     std::printf("demo: refining (");
-    if (backward) std::printf("a backward pass, every frame tracked again from the last to the first%s", passes > 0 ? "; then " : "");
+    if (sweeps > 0)
+      std::printf("%d sweep(s), every frame tracked again, the first from the last frame to the first%s", sweeps,
+                  passes > 0 ? "; then " : "");
     if (passes > 0)
       std::printf("%zu refinement(s) of %d passes, each frame searched again from its neighbours' mean", refinements,
                   passes);
@@ -154,7 +156,7 @@ void Run(const DemoArgs& a) {
   if (moved.empty()) throw InputError(truth, "", "no variable changes over the frames (pick more than one frame)");
   const Result forward = Compare(model, ro.out_dir, so.out_dir, moved, truth_table);
   const std::string& refined_dir = refined.out_dir;
-  const bool have_refined = refined.passes > 0 || refined.backward_improved >= 0;
+  const bool have_refined = refined.passes > 0 || !refined.sweep_improved.empty();
   const Result final_result =
       have_refined ? Compare(model, refined_dir, so.out_dir, moved, truth_table) : forward;
   const double track_s = run.frames > 0 ? run.wall_s / run.frames : 0.0;
@@ -229,7 +231,8 @@ void AddDemoCommand(CLI::App& app) {
                   "Refinements' smoothness weights, comma-separated (default: the session's refine.smoothness)")
       ->delimiter(',')
       ->check(CLI::Range(0.0, 1e9));
-  cmd->add_flag("--no-backward", args->no_backward, "Refine without the backward pass (the session's refine.backward)");
+  cmd->add_option("--sweeps", args->sweeps, "Tracking sweeps before the refinements (default: the session's refine.sweeps)")
+      ->check(CLI::Range(0, 100));
   cmd->add_option("--device", args->device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
   cmd->add_flag("--quiet", args->quiet, "Only errors; the figures are in DIR/comparison.json");
   cmd->callback([args] { Run(*args); });

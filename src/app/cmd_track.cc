@@ -5,7 +5,7 @@
 // is a terminal; --quiet silences it and the closing line. SIGINT / SIGTERM
 // stop after the current frame with the outputs closed (exit code 130).
 // `ellitrack refine SESSION.toml [--out DIR] [--passes N] [--smoothness A,B,..]
-//  [--no-backward] [--device NAME] [--resume] [--quiet]`: the temporal refinement of a track's results into
+//  [--sweeps N] [--device NAME] [--resume] [--quiet]`: the temporal refinement of a track's results into
 // DIR/refined/ (track/run.h RunRefine); after a stop, --resume continues
 // from the journal.
 #include <signal.h>
@@ -156,9 +156,9 @@ void AddRefineCommand(CLI::App& app) {
                   "Refinements' smoothness weights, comma-separated (default: the session's refine.smoothness)")
       ->delimiter(',')
       ->check(CLI::Range(0.0, 1e9));
-  cmd->add_flag_callback(
-      "--no-backward", [args] { args->run.backward = false; },
-      "No backward pass before the refinements (the session's refine.backward)");
+  cmd->add_option("--sweeps", args->run.sweeps,
+                  "Tracking sweeps before the refinements, the first backward (default: the session's refine.sweeps)")
+      ->check(CLI::Range(0, 100));
   cmd->add_option("--device", args->run.device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
   cmd->add_flag("--resume", args->run.resume, "Continue an interrupted refinement (DIR/refined/journal.jsonl)");
   cmd->add_flag("--quiet", args->quiet, "No progress, no closing line");

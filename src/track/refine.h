@@ -42,15 +42,17 @@ struct RefineOptions {
   // pick beat the single unsmoothed refinement's joint-centre RMS in 9 of 9
   // runs, at four times the time).
   std::vector<double> smoothness = {0.0, 0.03, 0.1, 1.0};
-  // Before the refinements, a backward pass: the rows tracked again from the
-  // last frame to the first with the whole schedule (round 0 included), each
-  // started from the extrapolation of the two frames after it (the estimates
-  // kept so far, PredictPose), and each row keeping the lower-scoring of its
-  // two estimates; the refinements start from those. A forward pass that
-  // drifted into a wrong minimum (a hidden pelvis in a pike, a limb lost)
-  // stays there for the rest of its run of frames, while the backward pass
-  // enters the same stretch from the other side (docs/track.md, session 9).
-  bool backward = true;
+  // Sweeps before the refinements (>= 0): the rows tracked again with the
+  // whole schedule (round 0 included), the first sweep from the last frame to
+  // the first, the next from the first to the last, and so on; each row
+  // started from the extrapolation of the two rows before it in the sweep's
+  // direction (their estimates kept so far, PredictPose) and keeping the
+  // lower-scoring of its estimates; the refinements start from those. A
+  // forward pass that drifted into a wrong minimum (a hidden pelvis in a
+  // pike, a limb lost) stays there for the rest of its run of frames, while
+  // a backward sweep enters the same stretch from the other side
+  // (docs/track.md, session 9). 0: none.
+  int sweeps = 1;
 };
 
 // Start of each frame in one pass: frames with both neighbours in the

@@ -5,12 +5,12 @@
 // Line 1 is the header: the run's identity (an object of the inputs that
 // decide the results: the source pose.csv's digest, the schedule, ...; the
 // caller chooses the keys). Every further line is one frame of one pass, in
-// the order the run visits them (the backward pass's rows last to first as
-// refinement 0's pass 0, then refinement 0's pass 1 frame 0, 1, ..., its
+// the order the run visits them (the sweeps' rows as refinement 0's pass 0,
+// each sweep in its direction, then refinement 0's pass 1 frame 0, 1, ..., its
 // pass 2 frame 0, ..., then refinement 1's passes, ...), appended and
 // flushed when the frame is done:
 //   {"variant": k (0-based: the k-th refinement, RefineOptions::smoothness),
-//    "pass": p (1-based; 0: the backward pass), "index": i (row of pose.csv, 0-based),
+//    "pass": p (1-based; 0: the sweeps), "index": i (row of pose.csv, 0-based),
 //    "pose": [DoF values, metres / degrees, body/model.h layout],
 //    "sensitivity": [values, sensitivity.h layout; empty when not computed],
 //    "record": {the frame's summary.json record: frame, searched, score, ...}}
@@ -29,11 +29,11 @@
 namespace ellitrack::track {
 
 // The format written in the header's "journal" key; Resume refuses others.
-inline constexpr int kJournalFormat = 4;  // 4: the backward pass (session 9)
+inline constexpr int kJournalFormat = 4;  // 4: the sweeps (session 9)
 
 struct JournalEntry {
   int variant = 0;  // 0-based: which refinement (RefineOptions::smoothness value)
-  int pass = 0;   // 1-based, within the refinement; 0: the backward pass
+  int pass = 0;   // 1-based, within the refinement; 0: the sweeps (RefineOptions::sweeps)
   int index = 0;  // 0-based row of the source pose.csv
   std::vector<double> pose;
   std::vector<double> sensitivity;

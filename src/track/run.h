@@ -20,7 +20,6 @@
 
 #include <atomic>
 #include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -75,7 +74,7 @@ struct RefineRunOptions {
   std::string dir;     // the track's output folder (its pose.csv); empty: session.output.folder
   int passes = -1;     // < 0: session.refine.passes (per refinement)
   std::vector<double> smoothness;  // empty: session.refine.smoothness (one refinement per value)
-  std::optional<bool> backward;    // unset: session.refine.backward (the backward pass first)
+  int sweeps = -1;                 // < 0: session.refine.sweeps (tracking sweeps before the refinements)
   std::string device;  // as RunOptions::device
   std::function<void(const std::string&)> warn;         // may be empty
   std::function<void(const RefineProgress&)> progress;  // after every frame of every pass; may be empty
@@ -96,8 +95,8 @@ struct RefineRunOptions {
 struct RefineSummary {
   std::string out_dir;        // DIR/refined
   int frames = 0;             // rows of pose.csv refined
-  int passes = 0;             // passes completed and written, over all refinements (not the backward pass)
-  int backward_improved = -1;  // rows whose estimate the backward pass changed; -1: no backward pass completed
+  int passes = 0;             // passes completed and written, over all refinements (not the sweeps)
+  std::vector<int> sweep_improved;  // per completed sweep: rows whose estimate it changed
   std::vector<int> improved;  // per completed pass (all refinements in turn): frames whose estimate changed
   std::string device;
   double wall_s = 0;
@@ -110,15 +109,15 @@ struct RefineSummary {
 // `ellitrack refine`: the temporal refinement (track/refine.h) of a track's
 // results. Reads DIR/pose.csv (the DoF of the session's model; rows of
 // consecutive frames are neighbours, a gap starts a new run of frames),
-// removes an earlier run's refined files, runs the backward pass
-// (RefineOptions::backward) and then the refinements, and writes after every pass,
+// removes an earlier run's refined files, runs the sweeps
+// (RefineOptions::sweeps) and then the refinements, and writes after every pass,
 // replacing them whole (write, then rename; summary.json last):
 //   DIR/refined/pose.csv, joints.csv, sensitivity.csv (output.sensitivity)
-//   DIR/refined/summary.json  settings (source, passes, first_round, backward),
-//                             device, per pass ("pass": 0 with "backward": true
-//                             for the backward pass, its frames last to first)
-//                             and frame: previous_score, score, improved,
-//                             evaluations, wall_s
+//   DIR/refined/summary.json  settings (source, passes, first_round, sweeps),
+//                             device, per pass (a sweep: "pass": 0, "sweep": k
+//                             1-based, "direction": "backward" / "forward", its
+//                             frames in visiting order) and frame:
+//                             previous_score, score, improved, evaluations, wall_s
 // and appends every finished frame of every pass to DIR/refined/journal.jsonl
 // (track/refine_journal.h), which options.resume continues from.
 // Each frame is searched with the session's schedule from refine.first_round

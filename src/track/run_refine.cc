@@ -135,15 +135,21 @@ bool BetweenNeighbours(const std::vector<int>& frames, std::size_t i) {
   return i > 0 && i + 1 < frames.size() && frames[i - 1] + 1 == frames[i] && frames[i + 1] == frames[i] + 1;
 }
 
-// The backward pass's history of row i, oldest first: the kept estimates of
-// the next two rows of its run of consecutive frames (fewer at the run's
-// end), as PredictPose takes them with time reversed.
-std::vector<body::Pose> BackwardHistory(const std::vector<int>& frames, const std::vector<body::Pose>& kept,
-                                        std::size_t i) {
+// A sweep's history of row i, oldest first: the kept estimates of the two
+// rows before it in the sweep's direction (for a backward sweep the two after
+// it) within its run of consecutive frames, fewer at the run's start: what
+// PredictPose extrapolates from, with time reversed for a backward sweep.
+std::vector<body::Pose> SweepHistory(const std::vector<int>& frames, const std::vector<body::Pose>& kept,
+                                     std::size_t i, bool backward) {
+  const long n = static_cast<long>(frames.size()), step = backward ? 1 : -1;  // towards the rows visited
+  const auto adjacent = [&](long j, long from) {
+    return j >= 0 && j < n && frames[static_cast<std::size_t>(j)] == frames[static_cast<std::size_t>(from)] + step;
+  };
+  const long j1 = static_cast<long>(i) + step, j2 = j1 + step;
   std::vector<body::Pose> history;
-  if (i + 1 < frames.size() && frames[i + 1] == frames[i] + 1) {
-    if (i + 2 < frames.size() && frames[i + 2] == frames[i] + 2) history.push_back(kept[i + 2]);
-    history.push_back(kept[i + 1]);
+  if (adjacent(j1, static_cast<long>(i))) {
+    if (adjacent(j2, j1)) history.push_back(kept[static_cast<std::size_t>(j2)]);
+    history.push_back(kept[static_cast<std::size_t>(j1)]);
   }
   return history;
 }
@@ -183,8 +189,8 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   const SourceRows source_rows = ReadSourceRows(s, source, in.frame_count());
   const std::vector<int>& frames = source_rows.frames;
   const std::vector<double>& times = source_rows.times;
-  Estimates initial = source_rows.initial;  // the backward pass replaces it with its kept estimates
-  const bool backward = options.backward.value_or(s.refine.backward);
+  Estimates initial = source_rows.initial;  // each sweep replaces it with its kept estimates
+  const int sweeps = options.sweeps >= 0 ? options.sweeps : s.refine.sweeps;
   const std::size_t rows = frames.size();
   RefineSummary summary;
   summary.out_dir = (fs::path(dir) / "refined").string();
@@ -199,7 +205,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   fs::create_directories(out);
   const std::string journal_path = (out / "journal.jsonl").string();
   nlohmann::json header = JournalHeader(s, in, source, rows, passes, variants, options.skip_unchanged);
-  header["backward"] = backward;
+  header["sweeps"] = sweeps;
   const bool resume = options.resume && fs::exists(journal_path);
   if (options.resume && !resume) Warn(options.warn, {journal_path + ": no journal to resume; refining from the first pass"});
   if (!resume)
@@ -218,7 +224,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
                            {"passes", passes},
                            {"first_round", s.refine.first_round},
                            {"smoothness", variants},
-                           {"backward", backward},
+                           {"sweeps", sweeps},
                            {"schedule", s.schedule_text}}},
                          {"device", summary.device},
                          {"passes", nlohmann::json::array()}};
@@ -251,7 +257,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
     io::WriteFileAtomically((out / "summary.json").string(), json.dump(2) + "\n");
   };
 
-  const int first_pass = backward ? 1 : 0;  // progress counts the backward pass as pass 1
+  const int first_pass = sweeps;  // progress counts the sweeps as passes 1..sweeps
   const int total_passes = first_pass + passes * static_cast<int>(variants.size());
   // One pass's bookkeeping: the estimates it leaves, its records, the rows it improved.
   struct PassState {
@@ -291,34 +297,46 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   };
   auto stop_requested = [&]() { return options.stop && options.stop->load(); };
 
-  // The backward pass (journal: refinement 0, pass 0, rows last to first).
-  if (backward && rows > 0 && !stop_requested()) {
+  // The sweeps (journal: refinement 0, pass 0, each sweep's rows in its order).
+  for (int sweep = 0; sweep < sweeps && rows > 0; ++sweep) {
+    if (stop_requested()) {
+      summary.interrupted = true;
+      break;
+    }
+    const bool backward = sweep % 2 == 0;
     PassState st{initial};
     FramePrefetcher prefetch(in, frames.back() + 1);
-    for (std::size_t k = rows; k-- > 0;) {
+    for (std::size_t n = 0; n < rows; ++n) {
+      const std::size_t k = backward ? rows - 1 - n : n;
       if (replay(0, 0, k, st)) continue;
-      // Started like a forward frame, with time reversed: extrapolated from
-      // the two later rows' kept estimates (the run's last row: its own),
-      // the later row's estimate also hedged (TrackSequence).
-      const std::vector<body::Pose> history = BackwardHistory(frames, st.next.poses, k);
+      // Started like a forward frame (with time reversed for a backward
+      // sweep): extrapolated from the kept estimates of the two rows visited
+      // before it (a run's first: its own), the nearer one also hedged
+      // (TrackSequence).
+      const std::vector<body::Pose> history = SweepHistory(frames, st.next.poses, k, backward);
       const body::Pose start = PredictPose(s.model, history, initial.poses[k], s.prediction);
       TrackOptions frame_track = track;
       if (history.size() >= 2) frame_track.alternatives.push_back(history.back());
-      engine.engine->SetImages(prefetch.Get(frames[k], k > 0 ? frames[k - 1] : -1));
+      const int ahead = n + 1 < rows ? frames[backward ? k - 1 : k + 1] : -1;  // read ahead
+      engine.engine->SetImages(prefetch.Get(frames[k], ahead));
       record(0, 0, k, true, RefineFrame(*engine.engine, s.model, s.schedule, start, initial.poses[k], frame_track), st);
       if (options.progress)
-        options.progress({1, total_passes, static_cast<int>(rows - k), static_cast<int>(rows), SecondsSince(start_time)});
-      if (stop_requested() && k > 0) {
+        options.progress({sweep + 1, total_passes, static_cast<int>(n) + 1, static_cast<int>(rows),
+                          SecondsSince(start_time)});
+      if (stop_requested() && n + 1 < rows) {
         summary.interrupted = true;
         break;
       }
     }
-    if (!summary.interrupted) {
-      initial = std::move(st.next);
-      json["passes"].push_back({{"pass", 0}, {"backward", true}, {"improved", st.improved}, {"frames", st.per_frame}});
-      write_files(initial);
-      summary.backward_improved = st.improved;
-    }
+    if (summary.interrupted) break;
+    initial = std::move(st.next);
+    json["passes"].push_back({{"pass", 0},
+                              {"sweep", sweep + 1},
+                              {"direction", backward ? "backward" : "forward"},
+                              {"improved", st.improved},
+                              {"frames", st.per_frame}});
+    write_files(initial);
+    summary.sweep_improved.push_back(st.improved);
   }
 
   for (std::size_t v = 0; v < variants.size() && !summary.interrupted; ++v) {

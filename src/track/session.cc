@@ -83,8 +83,11 @@ void ParsePrediction(const Fields& f, Session& s) {
 
 // After the schedule: first_round must be one of its rounds.
 void ParseRefine(const Fields& f, Session& s) {
-  f.CheckKeys({"passes", "first_round", "smoothness", "backward"});
-  s.refine.backward = f.Bool("backward").value_or(s.refine.backward);
+  f.CheckKeys({"passes", "first_round", "smoothness", "sweeps"});
+  if (const auto sweeps = f.Integer("sweeps")) {
+    if (*sweeps < 0) f.Fail("sweeps", "must be >= 0");
+    s.refine.sweeps = *sweeps;
+  }
   if (const auto values = f.Numbers("smoothness")) {
     for (double v : *values)
       if (!(v >= 0) || !std::isfinite(v)) f.Fail("smoothness", "values must be finite and >= 0");

@@ -60,11 +60,11 @@ TEST_CASE("ellitrack track writes every output, resumes, and render draws the po
   REQUIRE(more.code == 0);
   CHECK_THAT(more.out, Contains("refined 2 frames in 4 passes") && Contains("5 frame visits taken from the journal"));
   CHECK(Slurp(dir.File("out/refined/pose.csv")) == Slurp(dir.File("full/refined/pose.csv")));
-  // The backward pass ran first (pass 0); --no-backward leaves it out.
-  CHECK(nlohmann::json::parse(Slurp(dir.File("full/refined/summary.json")))["passes"][0]["backward"].get<bool>());
-  REQUIRE(Run(dir, "refine " + session + " --passes 1 --smoothness 0 --no-backward --quiet").code == 0);
+  // The default sweep ran first (pass 0, backward); --sweeps 0 leaves it out.
+  CHECK(nlohmann::json::parse(Slurp(dir.File("full/refined/summary.json")))["passes"][0]["direction"] == "backward");
+  REQUIRE(Run(dir, "refine " + session + " --passes 1 --smoothness 0 --sweeps 0 --quiet").code == 0);
   const nlohmann::json nb = nlohmann::json::parse(Slurp(dir.File("out/refined/summary.json")));
-  CHECK_FALSE(nb["settings"]["backward"].get<bool>());
+  CHECK(nb["settings"]["sweeps"].get<int>() == 0);
   REQUIRE(nb["passes"].size() == 1);
   CHECK(nb["passes"][0]["pass"].get<int>() == 1);
 

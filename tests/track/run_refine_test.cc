@@ -34,7 +34,7 @@ TEST_CASE("refine: every frame searched again, kept only when it scores better, 
   ro.dir = three;
   ro.passes = 2;
   ro.smoothness = {0.0};  // one refinement
-  ro.backward = false;    // the refinement passes alone (the backward pass: its own test below)
+  ro.sweeps = 0;          // the refinement passes alone (the sweeps: their own test below)
   std::vector<RefineProgress> seen;
   ro.progress = [&](const RefineProgress& p) { seen.push_back(p); };
   const RefineSummary rs = RunRefine(s, ro);
@@ -139,7 +139,7 @@ TEST_CASE("refine with several smoothness values: per frame the lowest image sco
     ro.dir = d;
     ro.passes = 2;
     ro.smoothness = sets[k];
-    ro.backward = false;
+    ro.sweeps = 0;
     const RefineSummary r = RunRefine(s, ro);
     CHECK(r.passes == 2 * static_cast<int>(sets[k].size()));
     results.push_back(io::ReadPoseCsv(d + "/refined/pose.csv"));
@@ -167,100 +167,127 @@ TEST_CASE("refine with several smoothness values: per frame the lowest image sco
   CHECK_THROWS_AS(RunRefine(s, bad), InvalidArgument);
 }
 
-TEST_CASE("refine's backward pass: rows tracked again from the last, each from the two after it, and resumable") {
+TEST_CASE("refine's sweeps: rows tracked again, backward then forward, each from the two before it, and resumable") {
   test_support::TempDir dir;
   const std::string path = testing::WriteSessionFixture(dir.path(), {.frames = 3, .output = "montage = false\n"});
   const Session s = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
-  REQUIRE(s.refine.backward);  // the default
-  // A forward track that lost frame 0 (the pelvis 0.6 m away, the arms 40
-  // degrees off) and holds the truth in frames 1 and 2. The motion is linear
-  // in time, so extrapolating frames 2 and 1 backwards gives frame 0's truth.
-  const body::Pose truth0 = testing::TruePose(s.model, 0);
-  body::Pose lost = truth0;
-  testing::Set(s.model, lost, "root_x", truth0.dof[0] + 0.6);
-  for (const char* arm : {"l_shoulder_abduction", "r_shoulder_abduction"})
-    testing::Set(s.model, lost, arm, truth0.dof[static_cast<std::size_t>(body::FindDof(s.model, arm))] + 40.0);
-  const std::string fwd = dir.File("fwd");
-  fs::create_directories(fwd);
-  {
-    io::PoseCsvWriter w(fwd + "/pose.csv", body::DofNames(s.model));
-    w.Write(0, 0.0, lost.dof, 0.0);
-    for (int f = 1; f < 3; ++f) w.Write(f, f / 25.0, testing::TruePose(s.model, f).dof, 0.0);
-  }
-  const std::string copy = dir.File("copy");
-  fs::create_directories(copy);
-  fs::copy_file(fwd + "/pose.csv", copy + "/pose.csv");
-  auto root_x_error = [&](const std::string& d) {
-    return std::abs(io::ReadPoseCsv(d + "/refined/pose.csv").rows[0].dof[0] - truth0.dof[0]);
+  REQUIRE(s.refine.sweeps == 1);  // the default
+  // Forward tracks that lost one frame (the pelvis 0.6 m away, the arms 40
+  // degrees off) and hold the truth in the other two. The motion is linear in
+  // time, so extrapolating two true frames gives the third's truth.
+  auto lost_at = [&](int frame) {
+    body::Pose p = testing::TruePose(s.model, frame);
+    testing::Set(s.model, p, "root_x", p.dof[0] + 0.6);
+    for (const char* arm : {"l_shoulder_abduction", "r_shoulder_abduction"})
+      testing::Set(s.model, p, arm, p.dof[static_cast<std::size_t>(body::FindDof(s.model, arm))] + 40.0);
+    return p;
   };
-
-  // Control: a refinement pass alone starts the first row from its own estimate and stays lost.
-  RefineRunOptions control;
-  control.dir = copy;
-  control.passes = 1;
-  control.smoothness = {0.0};
-  control.backward = false;
-  RunRefine(s, control);
-  CHECK(root_x_error(copy) > 0.3);
-
+  auto track_losing = [&](const std::string& name, int lost_frame) {
+    const std::string d = dir.File(name);
+    fs::create_directories(d);
+    io::PoseCsvWriter w(d + "/pose.csv", body::DofNames(s.model));
+    for (int f = 0; f < 3; ++f)
+      w.Write(f, f / 25.0, (f == lost_frame ? lost_at(f) : testing::TruePose(s.model, f)).dof, 0.0);
+    return d;
+  };
+  auto root_x_error = [&](const std::string& d, int frame) {
+    return std::abs(io::ReadPoseCsv(d + "/refined/pose.csv").rows[static_cast<std::size_t>(frame)].dof[0] -
+                    testing::TruePose(s.model, frame).dof[0]);
+  };
   RefineRunOptions ro;
-  ro.dir = fwd;
-  ro.passes = 0;  // the backward pass alone
-  std::vector<RefineProgress> seen;
-  ro.progress = [&](const RefineProgress& p) { seen.push_back(p); };
-  const RefineSummary rs = RunRefine(s, ro);
-  CHECK_FALSE(rs.interrupted);
-  CHECK(rs.passes == 0);
-  CHECK(rs.backward_improved >= 1);
-  CHECK(rs.validation_messages.empty());
-  REQUIRE(seen.size() == 3);
-  CHECK(seen.back().pass == 1);
-  CHECK(seen.back().passes == 1);
-  CHECK(seen.back().done == 3);
-  CHECK(root_x_error(fwd) < 0.01);
-  const io::PoseTable kept = io::ReadPoseCsv(fwd + "/refined/pose.csv");
-  REQUIRE(kept.rows.size() == 3);
-  const nlohmann::json rj = nlohmann::json::parse(ReadFile(fwd + "/refined/summary.json"));
-  CHECK(rj["settings"]["backward"].get<bool>());
-  REQUIRE(rj["passes"].size() == 1);
-  const nlohmann::json& pass = rj["passes"][0];
-  CHECK(pass["pass"].get<int>() == 0);
-  CHECK(pass["backward"].get<bool>());
-  CHECK(pass["improved"].get<int>() == rs.backward_improved);
-  REQUIRE(pass["frames"].size() == 3);
-  for (int k = 0; k < 3; ++k) {  // visited last to first, each searched, kept only when it scores better
-    const nlohmann::json& fr = pass["frames"][static_cast<std::size_t>(k)];
-    INFO("visit " << k);
-    CHECK(fr["frame"].get<int>() == 2 - k);
-    CHECK(fr["searched"].get<bool>());
-    CHECK(fr["score"].get<double>() <= fr["previous_score"].get<double>());
-    CHECK(kept.rows[static_cast<std::size_t>(2 - k)].score == fr["score"].get<double>());
-  }
-  CHECK(pass["frames"][2]["improved"].get<bool>());  // frame 0 found again
-  const std::vector<std::string> whole = {ReadFile(fwd + "/refined/pose.csv"), ReadFile(fwd + "/refined/joints.csv")};
+  ro.passes = 0;  // the sweeps alone
 
-  // Stopped after two rows: no files, the journal holds both; resumed: the same files.
+  {  // Control: a refinement pass alone starts the first row from its own estimate and stays lost.
+    RefineRunOptions control;
+    control.dir = track_losing("control", 0);
+    control.passes = 1;
+    control.smoothness = {0.0};
+    control.sweeps = 0;
+    RunRefine(s, control);
+    CHECK(root_x_error(control.dir, 0) > 0.3);
+  }
+  {  // Frame 0 lost: the first sweep, backward, starts it from frames 2 and 1.
+    RefineRunOptions one = ro;
+    one.dir = track_losing("first", 0);
+    std::vector<RefineProgress> seen;
+    one.progress = [&](const RefineProgress& p) { seen.push_back(p); };
+    const RefineSummary rs = RunRefine(s, one);
+    CHECK_FALSE(rs.interrupted);
+    CHECK(rs.passes == 0);
+    REQUIRE(rs.sweep_improved.size() == 1);
+    CHECK(rs.sweep_improved[0] >= 1);
+    CHECK(rs.validation_messages.empty());
+    REQUIRE(seen.size() == 3);
+    CHECK(seen.back().pass == 1);
+    CHECK(seen.back().passes == 1);
+    CHECK(seen.back().done == 3);
+    CHECK(root_x_error(one.dir, 0) < 0.01);
+    const io::PoseTable kept = io::ReadPoseCsv(one.dir + "/refined/pose.csv");
+    REQUIRE(kept.rows.size() == 3);
+    const nlohmann::json rj = nlohmann::json::parse(ReadFile(one.dir + "/refined/summary.json"));
+    CHECK(rj["settings"]["sweeps"].get<int>() == 1);
+    REQUIRE(rj["passes"].size() == 1);
+    const nlohmann::json& pass = rj["passes"][0];
+    CHECK(pass["pass"].get<int>() == 0);
+    CHECK(pass["sweep"].get<int>() == 1);
+    CHECK(pass["direction"].get<std::string>() == "backward");
+    CHECK(pass["improved"].get<int>() == rs.sweep_improved[0]);
+    REQUIRE(pass["frames"].size() == 3);
+    for (int k = 0; k < 3; ++k) {  // visited last to first, each searched, kept only when it scores better
+      const nlohmann::json& fr = pass["frames"][static_cast<std::size_t>(k)];
+      INFO("visit " << k);
+      CHECK(fr["frame"].get<int>() == 2 - k);
+      CHECK(fr["searched"].get<bool>());
+      CHECK(fr["score"].get<double>() <= fr["previous_score"].get<double>());
+      CHECK(kept.rows[static_cast<std::size_t>(2 - k)].score == fr["score"].get<double>());
+    }
+    CHECK(pass["frames"][2]["improved"].get<bool>());  // frame 0 found again
+  }
+  // Frame 2 lost: the backward sweep starts there, from its own estimate, and
+  // leaves it lost; the second sweep, forward, starts it from frames 0 and 1.
+  RefineRunOptions one = ro;
+  one.dir = track_losing("last1", 2);
+  one.sweeps = 1;
+  RunRefine(s, one);
+  CHECK(root_x_error(one.dir, 2) > 0.3);
+  RefineRunOptions two = ro;
+  two.dir = track_losing("last2", 2);
+  two.sweeps = 2;
+  const RefineSummary both = RunRefine(s, two);
+  REQUIRE(both.sweep_improved.size() == 2);
+  CHECK(root_x_error(two.dir, 2) < 0.01);
+  const nlohmann::json bj = nlohmann::json::parse(ReadFile(two.dir + "/refined/summary.json"));
+  REQUIRE(bj["passes"].size() == 2);
+  CHECK(bj["passes"][1]["sweep"].get<int>() == 2);
+  CHECK(bj["passes"][1]["direction"].get<std::string>() == "forward");
+  for (int k = 0; k < 3; ++k) CHECK(bj["passes"][1]["frames"][static_cast<std::size_t>(k)]["frame"].get<int>() == k);
+  CHECK(bj["passes"][1]["frames"][2]["improved"].get<bool>());
+  const std::vector<std::string> whole = {ReadFile(two.dir + "/refined/pose.csv"),
+                                          ReadFile(two.dir + "/refined/joints.csv")};
+
+  // Stopped after the first row of the second sweep: the files hold the
+  // first sweep, the journal both sweeps' visits; resumed: the same files.
   std::atomic<bool> stop{false};
-  RefineRunOptions stopped = ro;
+  RefineRunOptions stopped = two;
   stopped.stop = &stop;
-  stopped.progress = [&](const RefineProgress& p) { stop = p.pass == 1 && p.done == 2; };
+  stopped.progress = [&](const RefineProgress& p) { stop = p.pass == 2 && p.done == 1; };
   const RefineSummary cut = RunRefine(s, stopped);
   CHECK(cut.interrupted);
-  CHECK(cut.backward_improved == -1);
-  CHECK_FALSE(fs::exists(fwd + "/refined/pose.csv"));
+  CHECK(cut.sweep_improved.size() == 1);
+  CHECK(nlohmann::json::parse(ReadFile(two.dir + "/refined/summary.json"))["passes"].size() == 1);
   std::size_t lines = 0;
-  for (char c : ReadFile(fwd + "/refined/journal.jsonl")) lines += c == '\n' ? 1 : 0;
-  CHECK(lines == 1 + 2);
-  RefineRunOptions again = ro;
-  again.progress = {};
+  for (char c : ReadFile(two.dir + "/refined/journal.jsonl")) lines += c == '\n' ? 1 : 0;
+  CHECK(lines == 1 + 4);
+  RefineRunOptions again = two;
   again.resume = true;
-  again.backward = false;  // a journal of a run with the backward pass, resumed without it
-  CHECK_THROWS_WITH(RunRefine(s, again), Catch::Matchers::Contains("journal.jsonl: line 1: backward"));
-  again.backward.reset();
+  again.sweeps = 1;  // a journal of two sweeps, resumed with one
+  CHECK_THROWS_WITH(RunRefine(s, again), Catch::Matchers::Contains("journal.jsonl: line 1: sweeps"));
+  again.sweeps = 2;
   const RefineSummary resumed = RunRefine(s, again);
-  CHECK(resumed.resumed == 2);
-  CHECK(resumed.backward_improved == rs.backward_improved);
-  CHECK(std::vector<std::string>{ReadFile(fwd + "/refined/pose.csv"), ReadFile(fwd + "/refined/joints.csv")} == whole);
+  CHECK(resumed.resumed == 4);
+  CHECK(resumed.sweep_improved == both.sweep_improved);
+  CHECK(std::vector<std::string>{ReadFile(two.dir + "/refined/pose.csv"), ReadFile(two.dir + "/refined/joints.csv")} ==
+        whole);
 }
 
 TEST_CASE("refine --resume: an interrupted run continues from its journal and ends with the same files") {
@@ -277,7 +304,7 @@ TEST_CASE("refine --resume: an interrupted run continues from its journal and en
   RefineRunOptions ro;
   ro.passes = 2;
   ro.smoothness = {0.0, 0.1};  // two refinements of two passes: 12 frame visits
-  ro.backward = false;         // (the backward pass's resume: its own test)
+  ro.sweeps = 0;               // (the sweeps' resume: their own test)
   ro.dir = whole;
   const RefineSummary reference = RunRefine(s, ro);
   REQUIRE(reference.passes == 4);

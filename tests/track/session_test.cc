@@ -66,7 +66,7 @@ TEST_CASE("a minimal session gets every default, paths relative to the session f
   CHECK(s.refine.passes == 6);
   CHECK(s.refine.first_round == 1);
   CHECK(s.refine.smoothness == (std::vector<double>{0.0, 0.03, 0.1, 1.0}));
-  CHECK(s.refine.backward);
+  CHECK(s.refine.sweeps == 1);
   CHECK(s.schedule_text == FormatSchedule(DefaultSchedule(s.model), s.model));
 }
 
@@ -125,7 +125,7 @@ TEST_CASE("session errors are one line naming the file and the key") {
     CHECK(r.refine.smoothness == std::vector<double>{0.25});
     CHECK(Parse(kMinimal + "[refine]\nsmoothness = [0, 0.03]\n").refine.smoothness == std::vector<double>{0.0, 0.03});
     CHECK(r.refine.first_round == 0);
-    CHECK_FALSE(Parse(kMinimal + "[refine]\nbackward = false\n").refine.backward);
+    CHECK(Parse(kMinimal + "[refine]\nsweeps = 3\n").refine.sweeps == 3);
     CHECK(Parse(kMinimal + "[[track.round]]\nlevel = 0\n").refine.first_round == 0);
   }
   CHECK_THAT(ParseError(kMinimal + "[refine]\npasses = -1\n"), Contains("refine.passes: must be >= 0"));
@@ -134,7 +134,8 @@ TEST_CASE("session errors are one line naming the file and the key") {
   CHECK_THAT(ParseError(kMinimal + "[refine]\nsmoothness = [0, \"a\"]\n"), Contains("refine.smoothness: expected"));
   CHECK_THAT(ParseError(kMinimal + "[refine]\nfirst_round = 3\n"), Contains("refine.first_round: must be a round"));
   CHECK_THAT(ParseError(kMinimal + "[refine]\npass = 1\n"), Contains("refine.pass"));
-  CHECK_THAT(ParseError(kMinimal + "[refine]\nbackward = 1\n"), Contains("refine.backward"));
+  CHECK_THAT(ParseError(kMinimal + "[refine]\nsweeps = -1\n"), Contains("refine.sweeps: must be >= 0"));
+  CHECK_THAT(ParseError(kMinimal + "[refine]\nsweeps = true\n"), Contains("refine.sweeps"));
   CHECK_THAT(ParseError(std::string("fps = \"fast\"\n") + kMinimal), Contains("session.toml: fps: expected a number"));
   CHECK_THAT(ParseError(std::string("fps = -1\n") + kMinimal), Contains("fps: must be > 0"));
   CHECK_THAT(ParseError(std::string("fields = \"left\"\n") + kMinimal), Contains("fields: must be \"top\" or \"bottom\""));
