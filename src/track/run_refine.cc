@@ -11,10 +11,10 @@
 #include "core/error.h"
 #include "io/result_csv.h"
 #include "io/summary_json.h"
+#include "track/prediction.h"
 #include "track/refine.h"
 #include "track/refine_journal.h"
 #include "track/run.h"
-#include "track/prediction.h"
 #include "track/run_support.h"
 #include "track/session_inputs.h"
 
