@@ -243,6 +243,13 @@ FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, con
   return result;
 }
 
+FrameStart SequenceStart(const body::BodyModel& model, std::span<const body::Pose> history, const body::Pose& initial,
+                         const PredictionOptions& prediction, const TrackOptions& track) {
+  FrameStart start{PredictPose(model, history, initial, prediction), track};
+  if (history.size() >= 2) start.track.alternatives.push_back(history.back());
+  return start;
+}
+
 std::vector<FrameResult> TrackSequence(engine::Engine& engine, const body::BodyModel& model,
                                        const Schedule& schedule, const body::Pose& initial,
                                        const SequenceOptions& options, const FrameImagesFn& images,
@@ -258,10 +265,8 @@ std::vector<FrameResult> TrackSequence(engine::Engine& engine, const body::BodyM
       throw InvalidArgument("frame " + std::to_string(frame) +
                             ": the score's background term needs background images (or set weights.background = false)");
     engine.SetImages(std::move(frame_images));
-    const body::Pose start = PredictPose(model, history, initial, options.prediction);
-    TrackOptions track = options.track;
-    if (history.size() >= 2) track.alternatives.push_back(history.back());
-    FrameResult r = TrackFrame(engine, model, schedule, start, track);
+    const FrameStart start = SequenceStart(model, history, initial, options.prediction, options.track);
+    FrameResult r = TrackFrame(engine, model, schedule, start.pose, start.track);
     history.push_back(r.pose);
     if (history.size() > 2) history.erase(history.begin());
     if (on_result) on_result(frame, r);

@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -82,9 +83,20 @@ struct SequenceOptions {
   TrackOptions track;
 };
 
-// For each frame: images(frame) -> engine.SetImages, PredictPose from the
-// last two results (or `initial`), TrackFrame (with the previous result as
-// the alternative start once there are two), on_result(frame, result).
+// The start of a frame tracked after `history` (the results of the frames
+// before it, oldest first; only the last two are used): PredictPose from
+// them (or `initial`), and `track` with the last result as the alternative
+// start once there are two. TrackSequence starts every frame so, and the
+// refinement's sweeps (run.h RunRefine) with time reversed for a backward one.
+struct FrameStart {
+  body::Pose pose;
+  TrackOptions track;
+};
+FrameStart SequenceStart(const body::BodyModel& model, std::span<const body::Pose> history, const body::Pose& initial,
+                         const PredictionOptions& prediction, const TrackOptions& track);
+
+// For each frame: images(frame) -> engine.SetImages, SequenceStart from the
+// last two results (or `initial`), TrackFrame from it, on_result(frame, result).
 // The engine must have its scene set. Returns the results in order. Throws
 // InvalidArgument when images() returns null, or returns images without
 // backgrounds while options.track.score.weights.background is set.

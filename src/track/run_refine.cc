@@ -11,7 +11,7 @@
 #include "core/error.h"
 #include "io/result_csv.h"
 #include "io/summary_json.h"
-#include "track/prediction.h"
+#include "track/frame_tracker.h"
 #include "track/refine.h"
 #include "track/refine_journal.h"
 #include "track/run.h"
@@ -138,7 +138,7 @@ bool BetweenNeighbours(const std::vector<int>& frames, std::size_t i) {
 // A sweep's history of row i, oldest first: the kept estimates of the two
 // rows before it in the sweep's direction (for a backward sweep the two after
 // it) within its run of consecutive frames, fewer at the run's start: what
-// PredictPose extrapolates from, with time reversed for a backward sweep.
+// SequenceStart extrapolates from, with time reversed for a backward sweep.
 std::vector<body::Pose> SweepHistory(const std::vector<int>& frames, const std::vector<body::Pose>& kept,
                                      std::size_t i, bool backward) {
   const long n = static_cast<long>(frames.size()), step = backward ? 1 : -1;  // towards the rows visited
@@ -257,8 +257,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
     io::WriteFileAtomically((out / "summary.json").string(), json.dump(2) + "\n");
   };
 
-  const int first_pass = sweeps;  // progress counts the sweeps as passes 1..sweeps
-  const int total_passes = first_pass + passes * static_cast<int>(variants.size());
+  const int total_passes = sweeps + passes * static_cast<int>(variants.size());  // progress: the sweeps first
   // One pass's bookkeeping: the estimates it leaves, its records, the rows it improved.
   struct PassState {
     Estimates next;
@@ -310,16 +309,13 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
       const std::size_t k = backward ? rows - 1 - n : n;
       if (replay(0, 0, k, st)) continue;
       // Started like a forward frame (with time reversed for a backward
-      // sweep): extrapolated from the kept estimates of the two rows visited
-      // before it (a run's first: its own), the nearer one also hedged
-      // (TrackSequence).
-      const std::vector<body::Pose> history = SweepHistory(frames, st.next.poses, k, backward);
-      const body::Pose start = PredictPose(s.model, history, initial.poses[k], s.prediction);
-      TrackOptions frame_track = track;
-      if (history.size() >= 2) frame_track.alternatives.push_back(history.back());
+      // sweep) from the kept estimates of the two rows visited before it (a
+      // run's first: its own).
+      const FrameStart start =
+          SequenceStart(s.model, SweepHistory(frames, st.next.poses, k, backward), initial.poses[k], s.prediction, track);
       const int ahead = n + 1 < rows ? frames[backward ? k - 1 : k + 1] : -1;  // read ahead
       engine.engine->SetImages(prefetch.Get(frames[k], ahead));
-      record(0, 0, k, true, RefineFrame(*engine.engine, s.model, s.schedule, start, initial.poses[k], frame_track), st);
+      record(0, 0, k, true, RefineFrame(*engine.engine, s.model, s.schedule, start.pose, initial.poses[k], start.track), st);
       if (options.progress)
         options.progress({sweep + 1, total_passes, static_cast<int>(n) + 1, static_cast<int>(rows),
                           SecondsSince(start_time)});
@@ -377,7 +373,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
         }
         record(static_cast<int>(v), pass, i, search[i], r, st);
         if (options.progress)
-          options.progress({first_pass + pass_number, total_passes, static_cast<int>(i) + 1, static_cast<int>(rows),
+          options.progress({sweeps + pass_number, total_passes, static_cast<int>(i) + 1, static_cast<int>(rows),
                             SecondsSince(start_time)});
         if (stop_requested() && i + 1 < rows) {  // a finished pass is still written
           summary.interrupted = true;
