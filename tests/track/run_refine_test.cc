@@ -19,6 +19,21 @@ namespace {
 namespace fs = std::filesystem;
 using testing::ReadFile;
 
+// RunRefine with a stop requested once pass `pass` has finished `done` rows
+// (RefineProgress numbering), as an interrupted run would be.
+RefineSummary RunStoppedAt(const Session& s, RefineRunOptions options, int pass, int done) {
+  std::atomic<bool> stop{false};
+  options.stop = &stop;
+  options.progress = [&](const RefineProgress& p) { stop = p.pass == pass && p.done == done; };
+  return RunRefine(s, options);
+}
+
+std::size_t LineCount(const std::string& path) {
+  std::size_t lines = 0;
+  for (char c : ReadFile(path)) lines += c == '\n' ? 1 : 0;
+  return lines;
+}
+
 TEST_CASE("refine: every frame searched again, kept only when it scores better, written per pass") {
   test_support::TempDir dir;
   const std::string path = testing::WriteSessionFixture(dir.path(), {.frames = 3, .output = "montage = false\n"});
@@ -267,17 +282,11 @@ TEST_CASE("refine's sweeps: rows tracked again, backward then forward, each from
 
   // Stopped after the first row of the second sweep: the files hold the
   // first sweep, the journal both sweeps' visits; resumed: the same files.
-  std::atomic<bool> stop{false};
-  RefineRunOptions stopped = two;
-  stopped.stop = &stop;
-  stopped.progress = [&](const RefineProgress& p) { stop = p.pass == 2 && p.done == 1; };
-  const RefineSummary cut = RunRefine(s, stopped);
+  const RefineSummary cut = RunStoppedAt(s, two, 2, 1);
   CHECK(cut.interrupted);
   CHECK(cut.sweep_improved.size() == 1);
   CHECK(nlohmann::json::parse(ReadFile(two.dir + "/refined/summary.json"))["passes"].size() == 1);
-  std::size_t lines = 0;
-  for (char c : ReadFile(two.dir + "/refined/journal.jsonl")) lines += c == '\n' ? 1 : 0;
-  CHECK(lines == 1 + 4);
+  CHECK(LineCount(two.dir + "/refined/journal.jsonl") == 1 + 4);
   RefineRunOptions again = two;
   again.resume = true;
   again.sweeps = 1;  // a journal of two sweeps, resumed with one
@@ -316,17 +325,11 @@ TEST_CASE("refine --resume: an interrupted run continues from its journal and en
 
   // Stopped after the second frame of the second refinement's first pass: the journal holds 8 frames.
   ro.dir = cut;
-  std::atomic<bool> stop{false};
-  RefineRunOptions stopped = ro;
-  stopped.stop = &stop;
-  stopped.progress = [&](const RefineProgress& p) { stop = p.pass == 3 && p.done == 2; };
-  const RefineSummary first = RunRefine(s, stopped);
+  const RefineSummary first = RunStoppedAt(s, ro, 3, 2);
   REQUIRE(first.interrupted);
   CHECK(first.passes == 2);
   const std::string journal = cut + "/refined/journal.jsonl";
-  std::size_t lines = 0;
-  for (char c : ReadFile(journal)) lines += c == '\n' ? 1 : 0;
-  CHECK(lines == 1 + 8);
+  CHECK(LineCount(journal) == 1 + 8);
 
   SECTION("resumed: the same files as the uninterrupted run, the journal's frames not searched again") {
     // A line cut short by the interruption is dropped.
