@@ -1,4 +1,4 @@
-// `ellitrack bench [--json] [--device NAME] [--batches 1,16,...] [--seconds S]`
+// `ellitrack bench [--json] [--device NAME] [--batches 1,16,...] [--brute-force-batches 1,16] [--seconds S]`
 #include <iostream>
 
 #include "app/commands.h"
@@ -17,6 +17,9 @@ void AddBenchCommand(CLI::App& app) {
   cmd->add_flag("--json", args->json, "Print the figures as JSON");
   cmd->add_option("--device", args->device, "Vulkan device name substring (else ELLITRACK_DEVICE, else default)");
   cmd->add_option("--batches", args->options.batch_sizes, "Batch sizes")->delimiter(',');
+  cmd->add_option("--brute-force-batches", args->options.brute_force_batch_sizes,
+                  "Batch sizes also timed without culling (the coverage tests' own rate; 0: none)")
+      ->delimiter(',');
   cmd->add_option("--seconds", args->options.min_seconds, "Minimum seconds timed per configuration");
   cmd->add_option("--width", args->options.width, "Image width, pixels");
   cmd->add_option("--height", args->options.height, "Image height, pixels");

@@ -97,7 +97,11 @@ BenchmarkReport RunBenchmark(VulkanContext& context, const BenchmarkOptions& o) 
   report.peak = EstimateCpuPeak();
 
   int max_batch = 1;
-  for (int n : o.batch_sizes) max_batch = std::max(max_batch, n);
+  for (int n : o.batch_sizes) {
+    if (n <= 0) throw InvalidArgument("bench: --batches: batch sizes must be > 0, got " + std::to_string(n));
+    max_batch = std::max(max_batch, n);
+  }
+  for (int n : o.brute_force_batch_sizes) max_batch = std::max(max_batch, n);
   std::vector<Ellipsoid> candidates;
   for (int c = 0; c < max_batch; ++c) {
     const auto p = synthetic::Perturb(rng, body, 0.02, 3.0);
@@ -124,11 +128,12 @@ BenchmarkReport RunBenchmark(VulkanContext& context, const BenchmarkOptions& o) 
       throw NumericalError("benchmark check failed: GPU and CPU twin (or culled and brute-force) scores differ");
   }
 
-  auto time_engine = [&](Engine& engine, int n) {
+  auto time_engine = [&](Engine& engine, int n, bool culling) {
     BenchmarkRow row;
     row.engine = engine.name();
     row.batch = n;
-    const Batch batch = batch_of(n, true);
+    row.culling = culling;
+    const Batch batch = batch_of(n, culling);
     BatchStats stats;
     engine.Score(batch, &stats);  // warm-up (allocations, pipeline caches)
     int reps = 0;
@@ -152,8 +157,13 @@ BenchmarkReport RunBenchmark(VulkanContext& context, const BenchmarkOptions& o) 
     return row;
   };
   for (int n : o.batch_sizes) {
-    report.rows.push_back(time_engine(gpu, n));
-    if (o.run_cpu) report.rows.push_back(time_engine(cpu, n));
+    report.rows.push_back(time_engine(gpu, n, true));
+    if (o.run_cpu) report.rows.push_back(time_engine(cpu, n, true));
+  }
+  for (int n : o.brute_force_batch_sizes) {
+    if (n <= 0) continue;  // 0: none
+    report.rows.push_back(time_engine(gpu, n, false));
+    if (o.run_cpu) report.rows.push_back(time_engine(cpu, n, false));
   }
   return report;
 }
@@ -172,6 +182,7 @@ nlohmann::json BenchmarkReport::ToJson() const {
   for (const BenchmarkRow& r : rows)
     j["rows"].push_back({{"engine", r.engine},
                          {"batch", r.batch},
+                         {"culling", r.culling},
                          {"seconds_per_batch", r.seconds_per_batch},
                          {"prep_seconds_per_batch", r.prep_seconds_per_batch},
                          {"candidate_views_per_second", r.candidate_views_per_second},
@@ -192,12 +203,12 @@ std::string BenchmarkReport::ToText() const {
                 100 * image_fraction_covered, 100 * bbox_fraction, 1.0 / culled_over_brute,
                 culling_scores_identical ? "yes" : "NO", gpu_vs_cpu_max_rel_diff);
   s << line << "peak: " << peak.tests_per_second / 1e9 << " G tests/s (" << peak.how << ")\n";
-  std::snprintf(line, sizeof line, "%-34s %6s %12s %10s %14s %14s %14s %12s %8s\n", "engine", "batch", "s/batch",
-                "prep s", "cand-views/s", "tests/batch", "brute/batch", "G tests/s", "peak");
+  std::snprintf(line, sizeof line, "%-34s %6s %7s %12s %10s %14s %14s %14s %12s %8s\n", "engine", "batch", "culling",
+                "s/batch", "prep s", "cand-views/s", "tests/batch", "brute/batch", "G tests/s", "peak");
   s << line;
   for (const BenchmarkRow& r : rows) {
-    std::snprintf(line, sizeof line, "%-34s %6d %12.5f %10.5f %14.1f %14.3g %14.3g %12.3f %7.1f%%\n",
-                  r.engine.substr(0, 34).c_str(), r.batch, r.seconds_per_batch, r.prep_seconds_per_batch,
+    std::snprintf(line, sizeof line, "%-34s %6d %7s %12.5f %10.5f %14.1f %14.3g %14.3g %12.3f %7.1f%%\n",
+                  r.engine.substr(0, 34).c_str(), r.batch, r.culling ? "on" : "off", r.seconds_per_batch, r.prep_seconds_per_batch,
                   r.candidate_views_per_second, r.tests_per_batch, r.brute_force_tests_per_batch,
                   r.tests_per_second / 1e9, 100 * r.fraction_of_peak);
     s << line;
@@ -205,7 +216,7 @@ std::string BenchmarkReport::ToText() const {
   // Ratios measured in this run.
   auto find = [&](bool gpu_engine, int batch) -> const BenchmarkRow* {
     for (const BenchmarkRow& r : rows)
-      if (r.batch == batch && (r.engine != "cpu") == gpu_engine) return &r;
+      if (r.culling && r.batch == batch && (r.engine != "cpu") == gpu_engine) return &r;
     return nullptr;
   };
   const BenchmarkRow *g1 = find(true, 1), *g256 = find(true, 256);

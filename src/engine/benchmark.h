@@ -16,6 +16,9 @@ namespace ellitrack::engine {
 struct BenchmarkOptions {
   int width = 768, height = 576, views = 3;
   std::vector<int> batch_sizes{1, 16, 256, 1024};
+  // Also timed without culling (every pixel of every view tests every
+  // ellipsoid): the coverage-test loop's own rate, against the peak.
+  std::vector<int> brute_force_batch_sizes{1, 16};
   double min_seconds = 1.0;  // time each configuration for at least this long
   bool run_cpu = true;
 };
@@ -23,6 +26,7 @@ struct BenchmarkOptions {
 struct BenchmarkRow {
   std::string engine;  // "vulkan:<device>" or "cpu"
   int batch = 0;
+  bool culling = true;  // false: brute force (every ellipsoid tested on every pixel)
   double seconds_per_batch = 0;
   double prep_seconds_per_batch = 0;  // host projection + tiling, included in seconds_per_batch
   double candidate_views_per_second = 0;
