@@ -57,6 +57,7 @@ class Reader {
     if (!n) return 0.0;
     const std::optional<double> v = n->value<double>();
     if (!v) throw InputError(file_, Join(path, key), "expected a number");
+    if (!std::isfinite(*v)) throw InputError(file_, Join(path, key), "not finite");
     return *v;
   }
 
@@ -76,6 +77,8 @@ class Reader {
     if (!a || out.size() != count || a->size() != count) {
       throw InputError(file_, Join(path, key), "expected an array of " + std::to_string(count) + " numbers");
     }
+    for (double x : out)
+      if (!std::isfinite(x)) throw InputError(file_, Join(path, key), "not finite (nan or inf)");
     return out;
   }
 

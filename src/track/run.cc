@@ -12,6 +12,7 @@
 
 #include "body/kinematics.h"
 #include "core/error.h"
+#include "core/folder.h"
 #include "engine/context.h"
 #include "io/image_file.h"
 #include "io/montage.h"
@@ -154,7 +155,7 @@ class ImageOutputs {
       const cv::Mat masked = RgbMat(r.target_through_mask_rgb, r.width, r.height);
       if (png) {
         const fs::path dir = fs::path(out_) / "images" / in_.cameras()[v].name;
-        fs::create_directories(dir);
+        CreateFolder(dir.string(), "output images folder");
         io::WritePng((dir / (FrameName(frame) + "_model.png")).string(), model);
         io::WritePng((dir / (FrameName(frame) + "_target.png")).string(), masked);
       }
@@ -192,7 +193,7 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
   const io::FrameRange range = options.frames.empty() ? Range(s.frames, in.frame_count(), s.file, "frames")
                                                       : Range(options.frames, in.frame_count(), "--frames", "");
   const std::string out = options.out_dir.empty() ? s.output.folder : options.out_dir;
-  fs::create_directories(out);
+  CreateFolder(out, options.out_dir.empty() ? "output.folder of " + s.file : "--out");
   const std::string pose_path = (fs::path(out) / "pose.csv").string();
   const std::string joints_path = (fs::path(out) / "joints.csv").string();
   const std::string summary_path = (fs::path(out) / "summary.json").string();
@@ -300,7 +301,7 @@ int RunRender(const Session& s, const std::string& pose_csv, const std::string& 
   const io::FrameRange range = Range(frames.empty() ? ":" : frames, in.frame_count(), "--frames", "");
   EngineHolder engine = MakeEngine(device);
   engine.engine->SetScene(in.views(), SessionLighting(s, in.cameras()));
-  fs::create_directories(out_dir);
+  CreateFolder(out_dir, "--out");
   // The poses again, each with the tracker's frame score on these images.
   io::PoseCsvWriter scored((fs::path(out_dir) / "pose.csv").string(), body::DofNames(s.model));
   io::JointsCsvWriter joints((fs::path(out_dir) / "joints.csv").string(), body::PointNames(s.model));
@@ -318,7 +319,7 @@ int RunRender(const Session& s, const std::string& pose_csv, const std::string& 
     for (std::size_t v = 0; v < renders.size(); ++v) {
       const engine::Render& r = renders[v];
       const fs::path dir = fs::path(out_dir) / in.cameras()[v].name;
-      fs::create_directories(dir);
+      CreateFolder(dir.string(), "output folder");
       const std::string stem = (dir / FrameName(row.frame)).string();
       io::WritePng(stem + "_model.png", RgbMat(r.model_rgb, r.width, r.height));
       io::WritePng(stem + "_segment.png", SegmentMat(r));

@@ -9,6 +9,7 @@
 
 #include "body/kinematics.h"
 #include "core/error.h"
+#include "core/folder.h"
 #include "io/result_csv.h"
 #include "io/summary_json.h"
 #include "track/frame_tracker.h"
@@ -202,7 +203,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   // A new run's files replace an earlier run's (none left from it, even if
   // this one stops early); a resumed run continues the journal.
   const fs::path out = fs::path(dir) / "refined";
-  fs::create_directories(out);
+  CreateFolder(out.string(), "refined output folder");
   const std::string journal_path = (out / "journal.jsonl").string();
   nlohmann::json header = JournalHeader(s, in, source, rows, passes, variants, options.skip_unchanged);
   header["sweeps"] = sweeps;

@@ -37,6 +37,9 @@ void ParseCameras(const Fields& top, Session& s) {
     if (c.first_index < 0) f.Fail("first_index", "must be >= 0");
     c.background = Resolve(s.dir, f.String("background").value_or(""));
     c.digitised = Resolve(s.dir, f.String("digitised").value_or(""));
+    for (std::size_t k = 0; k < s.cameras.size(); ++k)  // a name picks the calibration's camera
+      if (!c.name.empty() && s.cameras[k].name == c.name)
+        f.Fail("name", "camera '" + c.name + "' is already camera[" + std::to_string(k) + "]");
     s.cameras.push_back(c);
   }
 }

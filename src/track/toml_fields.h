@@ -24,6 +24,7 @@ inline std::string ShortestDouble(double v) {
 }
 
 // Typed access to one TOML table, errors naming "<file>: <path>.<key>".
+// Every number read is finite: TOML's nan and inf are refused for every key.
 class Fields {
  public:
   Fields(const toml::table& t, std::string file, std::string path)
@@ -42,6 +43,7 @@ class Fields {
     if (!n) return std::nullopt;
     const std::optional<double> v = n->value<double>();
     if (!v || !n->is_number()) Fail(key, "expected a number");
+    if (!std::isfinite(*v)) Fail(key, "must be a finite number, not " + std::string(std::isnan(*v) ? "nan" : "inf"));
     return v;
   }
   std::optional<bool> Bool(const std::string& key) const {
@@ -76,6 +78,7 @@ class Fields {
     auto number = [&](const toml::node& e) {
       const std::optional<double> v = e.value<double>();
       if (!v || !e.is_number()) Fail(key, what);
+      if (!std::isfinite(*v)) Fail(key, "must hold finite numbers only (no nan or inf)");
       return *v;
     };
     if (n->is_number()) return std::vector<double>{number(*n)};
@@ -118,6 +121,7 @@ class Fields {
     for (std::size_t i = 0; i < 3; ++i) {
       const std::optional<double> v = a->get(i)->value<double>();
       if (!v || !a->get(i)->is_number()) Fail(key, "expected an array of 3 numbers");
+      if (!std::isfinite(*v)) Fail(key, "must hold 3 finite numbers (no nan or inf)");
       out[static_cast<int>(i)] = *v;
     }
     return out;

@@ -108,6 +108,15 @@ TEST_CASE("ellitrack track fails with one line and exit code 1") {
     io::PoseCsvWriter(dir.File("start.csv"), body::DofNames(model)).Write(0, 0.0, bad.dof, 0.0);
     RequireOneLineError(Run(dir, "track " + session), "initial pose outside the limits: r_elbow_flexion");
   }
+  SECTION("a file where the output folder should be") {
+    track::testing::WriteText(dir.File("afile"), "x");
+    RequireOneLineError(Run(dir, "track " + session + " --out " + dir.File("afile")),
+                        dir.File("afile") + ": --out: cannot create the folder");
+  }
+  SECTION("inf in the session") {
+    track::testing::WriteText(session, "fps = inf\n" + text);
+    RequireOneLineError(Run(dir, "track " + session), "session.toml: fps: must be a finite number, not inf");
+  }
   SECTION("render without --pose is a usage error") {
     const Result r = Run(dir, "render " + session + " --out " + dir.File("r"));
     CHECK(r.code != 0);

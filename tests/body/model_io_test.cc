@@ -105,6 +105,12 @@ TEST_CASE("Malformed model files give errors naming file and field", "[body][mod
     const std::string t = Edit(good, "semi_axes = [", "semi_axes = [-", "name = \"r_hand\"");
     CHECK_THAT(ErrorOf(t), Catch::Contains("segment.r_hand.solid.palm.semi_axes") && Catch::Contains("positive"));
   }
+  SECTION("nan and inf anywhere") {
+    CHECK_THAT(ErrorOf(Edit(good, "offset = [0,", "offset = [nan,", "name = \"l_knee\"")),
+               Catch::Contains("segment.l_shank.joint.offset") && Catch::Contains("not finite"));
+    CHECK_THAT(ErrorOf(Edit(good, "centre = [0,", "centre = [inf,", "name = \"thorax\"")),
+               Catch::Contains("segment.thorax.solid") && Catch::Contains("centre") && Catch::Contains("not finite"));
+  }
   SECTION("unknown parent") {
     const std::string t = Edit(good, "parent = \"l_thigh\"", "parent = \"l_thig\"");
     CHECK_THAT(ErrorOf(t), Catch::Contains("segment.l_shank.parent") && Catch::Contains("unknown parent 'l_thig'"));

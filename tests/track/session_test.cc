@@ -168,6 +168,31 @@ TEST_CASE("session errors are one line naming the file and the key") {
   CHECK(ParseError(std::string("x = 1\n") + kMinimal).find('\n') == std::string::npos);
 }
 
+TEST_CASE("session numbers must be finite: nan and inf are refused for every key") {
+  using Catch::Matchers::Contains;
+  CHECK_THAT(ParseError(std::string("fps = inf\n") + kMinimal), Contains("session.toml: fps: must be a finite number, not inf"));
+  CHECK_THAT(ParseError(std::string("fps = nan\n") + kMinimal), Contains("fps: must be a finite number, not nan"));
+  CHECK_THAT(ParseError(kMinimal + "[score]\nrgb = inf\n"), Contains("session.toml: score.rgb: must be a finite number"));
+  CHECK_THAT(ParseError(kMinimal + "[prediction]\nmax_change_deg = inf\n"), Contains("prediction.max_change_deg: must be a finite"));
+  CHECK_THAT(ParseError(kMinimal + "[lighting]\nambient = -inf\n"), Contains("lighting.ambient: must be a finite number"));
+  CHECK_THAT(ParseError(kMinimal + "[lighting]\n[[lighting.light]]\nposition = [nan, -3, 4.4]\n"),
+             Contains("lighting.light[0].position: must hold 3 finite numbers"));
+  CHECK_THAT(ParseError(kMinimal + "[[track.stage]]\ndofs = [\"root\"]\nstep_m = inf\n"),
+             Contains("track.stage[0].step_m: must be a finite number"));
+  CHECK_THAT(ParseError(kMinimal + "[refine]\nsmoothness = [0, inf]\n"), Contains("refine.smoothness: must hold finite numbers"));
+  CHECK(Parse(kMinimal + "[score]\nrgb = 2.5\n").score.weights.rgb == 2.5);  // finite numbers still pass
+}
+
+TEST_CASE("a camera name is used once: it picks the calibration's camera") {
+  using Catch::Matchers::Contains;
+  CHECK_THAT(ParseError("calibration = \"c.toml\"\n[[camera]]\nname = \"front\"\ninput = \"a\"\ndigitised = \"d1.csv\"\n"
+                        "[[camera]]\nname = \"front\"\ninput = \"b\"\ndigitised = \"d2.csv\"\n"),
+             Contains("session.toml: camera[1].name: camera 'front' is already camera[0]"));
+  CHECK(ParseError("calibration = \"c.toml\"\n[[camera]]\nname = \"front\"\ninput = \"a\"\ndigitised = \"d1.csv\"\n"
+                   "[[camera]]\nname = \"side\"\ninput = \"b\"\ndigitised = \"d2.csv\"\n")
+            .empty());
+}
+
 TEST_CASE("a missing session file is an error naming it") {
   CHECK_THROWS_WITH(LoadSession("/no/such/session.toml", kDefaultModel),
                     Catch::Matchers::Contains("/no/such/session.toml: cannot read the session file"));

@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "common.h"
 #include "core/error.h"
+#include "core/folder.h"
 
 namespace ellitrack::calibrate {
 namespace {
@@ -53,7 +54,7 @@ void Run(const CheckOptions& o) {
     std::cout << "  rms " << Fixed(r.rms_px) << " px, max " << Fixed(r.max_px) << " px\n";
     reports[name] = r;
   }
-  if (!o.images.empty()) std::filesystem::create_directories(o.out_dir);
+  if (!o.images.empty()) CreateFolder(o.out_dir, "--out-dir");
   for (const auto& [name, file] : ParseNamed(o.images, "--image")) {
     const Camera& c = cameras[FindCamera(cameras, name, o.calib)];
     const cv::Mat image = cv::imread(file, cv::IMREAD_COLOR);

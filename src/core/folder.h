@@ -1,0 +1,15 @@
+// Output folders: created with their parents, or an InputError naming the
+// folder and what it is for (a file in the way, no permission, an empty path).
+#pragma once
+
+#include <string>
+
+namespace ellitrack {
+
+// Creates `path` (and its parents) unless it is already a folder. Throws
+// InputError "<path>: <field>: cannot create the folder: <reason>" (`field`
+// says what the folder is, e.g. "--out" or "output folder"); an empty path
+// is refused the same way.
+void CreateFolder(const std::string& path, const std::string& field);
+
+}  // namespace ellitrack
