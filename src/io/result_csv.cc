@@ -1,5 +1,7 @@
 #include "io/result_csv.h"
 
+#include <cmath>
+
 #include "core/error.h"
 
 namespace ellitrack::io {
@@ -13,8 +15,13 @@ PoseTable ToPoseTable(const std::string& path, FrameTable table) {
   PoseTable pose;
   pose.dof_names.assign(table.names.begin(), table.names.end() - 1);
   for (auto& row : table.rows) {
-    const double score = row.values.back();
+    const double score = row.values.back();  // may be NaN (a frame the engine could not score)
     row.values.pop_back();
+    for (std::size_t d = 0; d < row.values.size(); ++d)
+      if (!std::isfinite(row.values[d]))
+        throw InputError(path, "line " + std::to_string(row.line) + " (frame " + std::to_string(row.frame) + ") " +
+                                   pose.dof_names[d],
+                         "no finite value (empty, nan or inf): a pose needs every DoF");
     pose.rows.push_back({row.frame, row.time, std::move(row.values), score});
   }
   return pose;

@@ -25,9 +25,7 @@ Motion LoadMotion(const std::string& path, const body::BodyModel& model) {
   Motion m;
   m.file = path;
   for (const io::PoseRow& row : table.rows) {
-    for (std::size_t i = 0; i < row.dof.size(); ++i)
-      if (!std::isfinite(row.dof[i]))
-        throw InputError(path, "frame " + std::to_string(row.frame) + ": " + names[i], "missing or not a number");
+    // (io::ReadPoseCsv has refused empty, nan and inf DoF cells, naming the line.)
     if (!std::isfinite(row.time)) throw InputError(path, "frame " + std::to_string(row.frame) + ": time", "not a number");
     if (!m.times.empty() && !(row.time > m.times.back()))
       throw InputError(path, "frame " + std::to_string(row.frame) + ": time", "times must increase");

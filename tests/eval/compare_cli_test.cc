@@ -136,7 +136,7 @@ TEST_CASE("ellitrack compare fails with one line and exit code 1") {
   SECTION("NaN in a row") {
     std::ofstream(dir.File("nan.csv")) << "frame,time,root_z,score\n0,0,,0\n";
     RequireOneLineError(Run(dir, "compare " + dir.File("nan.csv") + " " + dir.File("ref.csv")),
-                        "nan.csv: frame 0 column root_z: no value (NaN)");
+                        "nan.csv: line 2 (frame 0) root_z: no finite value");
   }
   SECTION("no frame in common") {
     io::PoseCsvWriter(dir.File("late.csv"), {"root_z"}).Write(9, 0.7, {1.0}, 0.0);

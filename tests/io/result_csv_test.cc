@@ -43,6 +43,19 @@ TEST_CASE("pose.csv without a score column is refused") {
   CHECK_THROWS_WITH(ReadPoseCsv(dir.File("p.csv")), dir.File("p.csv") + ": line 1: last column must be 'score'");
 }
 
+TEST_CASE("pose.csv with an empty or nan DoF cell is refused, naming the line, frame and DoF (a nan score is kept)") {
+  testing::TempDir dir;
+  testing::WriteText(dir.File("p.csv"), "frame,time,root_x,root_y,score\n0,0,1,2,5\n1,0.1,1,,6\n");
+  CHECK_THROWS_WITH(ReadPoseCsv(dir.File("p.csv")),
+                    Catch::Contains(dir.File("p.csv") + ": line 3 (frame 1) root_y: no finite value"));
+  testing::WriteText(dir.File("q.csv"), "frame,time,root_x,root_y,score\n0,0,nan,2,5\n");
+  CHECK_THROWS_WITH(ReadPoseCsv(dir.File("q.csv")), Catch::Contains("line 2 (frame 0) root_x"));
+  testing::WriteText(dir.File("s.csv"), "frame,time,root_x,root_y,score\n0,0,1,2,\n");
+  const PoseTable t = ReadPoseCsv(dir.File("s.csv"));
+  REQUIRE(t.rows.size() == 1);
+  CHECK(std::isnan(t.rows[0].score));
+}
+
 TEST_CASE("pose.csv resume after a crash mid-row") {
   testing::TempDir dir;
   const std::string p = dir.File("pose.csv");

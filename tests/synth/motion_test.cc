@@ -58,7 +58,7 @@ TEST_CASE("motion errors name the file and the column") {
   const std::size_t f3 = bad.find(',', bad.find(',', bad.find(',', line2) + 1) + 1);  // after root_x
   bad.replace(f3 + 1, bad.find(',', f3 + 1) - f3 - 1, "nan");
   Write(path, bad);
-  CHECK_THAT(Error(path), Contains("m.csv: frame 0: root_y: missing or not a number"));
+  CHECK_THAT(Error(path), Contains("m.csv: line 2 (frame 0) root_y: no finite value"));
   Write(path, text.substr(0, text.find('\n') + 1));
   CHECK_THAT(Error(path), Contains("no rows"));
   CHECK_THROWS_AS(LoadMotion(dir.File("none.csv"), testing::Adult()), InputError);

@@ -76,7 +76,7 @@ TEST_CASE("ellitrack synth fails with one line and exit code 1") {
     const std::size_t a = text.find(',', text.find(',', row) + 1);  // before root_x
     text.replace(a + 1, text.find(',', a + 1) - a - 1, "nan");
     std::ofstream(motion) << text;
-    RequireOneLineError(Run(dir, "synth " + scene + " --motion " + motion + out), "frame 0: root_x");
+    RequireOneLineError(Run(dir, "synth " + scene + " --motion " + motion + out), "line 2 (frame 0) root_x: no finite value");
   }
   SECTION("frames beyond the motion") {
     RequireOneLineError(Run(dir, "synth " + scene + " --motion " + motion + out + " --frames 0:9"), "0:9");
