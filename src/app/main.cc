@@ -6,8 +6,10 @@
 
 #include "app/commands.h"
 #include "core/error.h"
+#include "io/quiet_logs.h"
 
 int main(int argc, char** argv) {
+  ellitrack::io::QuietThirdPartyLogs();
   CLI::App app{"ellitrack: model-based multi-camera tracking of human movement"};
   app.require_subcommand(1);
   ellitrack::app::AddBenchCommand(app);

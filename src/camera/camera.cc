@@ -59,6 +59,10 @@ void Validate(const Camera& c, const std::string& file) {
     if (!std::isfinite(v)) throw InputError(file, who + ".matrix", "non-finite intrinsic value");
   }
   if (c.fx <= 0.0 || c.fy <= 0.0) throw InputError(file, who + ".matrix", "focal lengths must be positive");
+  if (c.fx < 1.0 || c.fy < 1.0)  // e.g. a matrix in normalised units, or a unit slip
+    throw InputError(file, who + ".matrix",
+                     "focal lengths below 1 pixel (fx " + std::to_string(c.fx) + ", fy " + std::to_string(c.fy) +
+                         "): the camera matrix must be in pixels");
   for (double d : c.distortion) {
     if (!std::isfinite(d)) throw InputError(file, who + ".distortions", "non-finite distortion coefficient");
   }

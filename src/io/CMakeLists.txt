@@ -2,6 +2,7 @@
 # result files (pose/joints CSV, summary.json, PNG, montage video).
 add_library(ellitrack_io STATIC
   image_file.cc
+  quiet_logs.cc
   frame_source.cc
   image_sequence.cc
   video_source.cc

@@ -168,11 +168,20 @@ ImageSequenceSource ImageSequenceSource::FromPattern(const std::string& pattern,
   if (frame_count) {
     for (int k = 0; k < *frame_count; ++k) files.push_back(FormatPattern(pattern, first_index + k));
   } else {
-    for (int index = first_index;; ++index) {
+    int index = first_index;
+    for (;; ++index) {
       std::string file = FormatPattern(pattern, index);
       if (!fs::is_regular_file(file, ec)) break;
       files.push_back(std::move(file));
     }
+    // The sequence ends at its first missing number; a file soon after it
+    // means a gap (a lost frame), not the end: refuse rather than truncate.
+    if (!files.empty())
+      for (int later = index + 1; later <= index + kGapLookAhead; ++later)
+        if (fs::is_regular_file(FormatPattern(pattern, later), ec))
+          throw InputError(pattern, "frame " + std::to_string(index - first_index),
+                           "missing image '" + FormatPattern(pattern, index) + "' while '" +
+                               FormatPattern(pattern, later) + "' exists (a gap in the sequence)");
   }
   if (!fs::is_regular_file(files.empty() ? FormatPattern(pattern, first_index) : files.front(), ec)) {
     throw InputError(pattern, "frame 0",

@@ -23,8 +23,11 @@ class ImageSequenceSource : public FrameSource {
   // Frame k is the file printf(pattern, first_index + k). The pattern must
   // contain exactly one integer conversion "%d" / "%0Nd" / "%Nd" ("%%" is a
   // literal '%'). Without `frame_count`, the frames are the consecutive
-  // existing files from first_index on. Throws InputError naming the pattern
-  // for a malformed pattern or a missing first file.
+  // existing files from first_index on; a file among the kGapLookAhead
+  // numbers after the first missing one is a gap (a lost frame would
+  // desynchronise the cameras): InputError naming the missing file. Throws
+  // InputError naming the pattern for a malformed pattern or a missing first file.
+  static constexpr int kGapLookAhead = 100;
   static ImageSequenceSource FromPattern(const std::string& pattern, int first_index,
                                          std::optional<int> frame_count = std::nullopt);
 

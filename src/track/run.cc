@@ -299,6 +299,18 @@ int RunRender(const Session& s, const std::string& pose_csv, const std::string& 
   if (table.dof_names != body::DofNames(s.model))
     throw InputError(pose_csv, "line 1", "its DoF columns do not match the model " + s.model_file);
   const io::FrameRange range = Range(frames.empty() ? ":" : frames, in.frame_count(), "--frames", "");
+  // Every row must have its images (unless --frames picks some), and some row must be drawn.
+  int wanted = 0;
+  for (const io::PoseRow& row : table.rows) {
+    if (frames.empty() && (row.frame < 0 || row.frame >= in.frame_count()))
+      throw InputError(pose_csv, "frame " + std::to_string(row.frame),
+                       "not among the inputs' frames 0.." + std::to_string(in.frame_count() - 1) +
+                           " (--frames A:B draws only some rows)");
+    if (row.frame >= range.begin && row.frame < range.end) ++wanted;
+  }
+  if (wanted == 0)
+    throw InputError(pose_csv, "", "no row for the frames " + std::to_string(range.begin) + ".." +
+                                       std::to_string(range.end - 1) + ": nothing to draw");
   EngineHolder engine = MakeEngine(device);
   engine.engine->SetScene(in.views(), SessionLighting(s, in.cameras()));
   CreateFolder(out_dir, "--out");

@@ -1,6 +1,7 @@
 #include "track/schedule.h"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -178,7 +179,7 @@ Schedule ParseSchedule(const toml::table& table, const body::BodyModel& model, c
   if (const auto fixed = top.Strings("fixed"))
     for (int d : ResolveList(model, top, "fixed", *fixed)) sched.free[static_cast<std::size_t>(d)] = false;
   if (const auto me = top.Number("max_evaluations")) {
-    if (!(*me >= 1)) top.Fail("max_evaluations", "must be >= 1");
+    if (!(*me >= 1) || *me != std::floor(*me)) top.Fail("max_evaluations", "must be a whole number >= 1");
     sched.max_evaluations = static_cast<long>(*me);
   }
   sched.branch_check = top.Bool("branch_check").value_or(sched.branch_check);

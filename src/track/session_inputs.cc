@@ -13,6 +13,7 @@
 #include "io/fields.h"
 #include "io/image_file.h"
 #include "io/result_csv.h"
+#include "track/toml_fields.h"
 
 namespace ellitrack::track {
 
@@ -170,8 +171,16 @@ body::Pose PoseFromDigitised(const Session& s, const camera::CameraSet& cameras)
   std::map<std::string, std::vector<camera::Observation>> by_name;
   for (std::size_t i = 0; i < s.cameras.size(); ++i) {
     if (s.cameras[i].digitised.empty()) continue;
-    for (const camera::ImagePoint& p : camera::ReadImagePoints(s.cameras[i].digitised))
+    const camera::Camera& cam = cameras[i];
+    for (const camera::ImagePoint& p : camera::ReadImagePoints(s.cameras[i].digitised)) {
+      // Pixel centres are integers: the image spans -0.5 .. size - 0.5.
+      if (p.uv.x < -0.5 || p.uv.y < -0.5 || p.uv.x > cam.width - 0.5 || p.uv.y > cam.height - 0.5)
+        throw InputError(s.cameras[i].digitised, p.name,
+                         "point at (" + track::ShortestDouble(p.uv.x) + ", " + track::ShortestDouble(p.uv.y) + ") is outside the " +
+                             std::to_string(cam.width) + "x" + std::to_string(cam.height) +
+                             " image of camera '" + cam.name + "': coordinates not in pixels, or another camera's file?");
       by_name[p.name].push_back({i, p.uv});
+    }
   }
   const std::vector<std::string> known = body::PointNames(s.model);
   std::map<std::string, glm::dvec3> points;

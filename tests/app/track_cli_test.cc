@@ -101,6 +101,21 @@ TEST_CASE("ellitrack track fails with one line and exit code 1") {
     track::testing::WriteText(session, t);
     RequireOneLineError(Run(dir, "track " + session), "front.mp4");
   }
+  SECTION("an empty video file: our line only, no FFmpeg log") {
+    std::string t = text;
+    t.replace(t.find("front/%04d.png"), 14, "front.mp4");
+    track::testing::WriteText(session, t);
+    track::testing::WriteText(dir.File("front.mp4"), "");
+    RequireOneLineError(Run(dir, "track " + session), "front.mp4: unreadable video");
+  }
+  SECTION("a calibration folder without its files: our line only, no OpenCV log") {
+    std::filesystem::create_directories(dir.File("calibdir"));
+    std::string t = text;
+    const std::size_t at = t.find("calibration = ");
+    t.replace(at, t.find('\n', at) - at, "calibration = \"calibdir\"");
+    track::testing::WriteText(session, t);
+    RequireOneLineError(Run(dir, "track " + session), "intri.yml: cannot open file");
+  }
   SECTION("initial pose outside the limits") {
     const body::BodyModel& model = track::testing::AdultModel();
     body::Pose bad = track::testing::PerturbedStart(model);
@@ -116,6 +131,16 @@ TEST_CASE("ellitrack track fails with one line and exit code 1") {
   SECTION("inf in the session") {
     track::testing::WriteText(session, "fps = inf\n" + text);
     RequireOneLineError(Run(dir, "track " + session), "session.toml: fps: must be a finite number, not inf");
+  }
+  SECTION("render: a pose row without images, or no row to draw") {
+    const body::BodyModel& model = track::testing::AdultModel();
+    io::PoseCsvWriter(dir.File("p50.csv"), body::DofNames(model)).Write(50, 2.0, track::testing::PerturbedStart(model).dof, 0.0);
+    RequireOneLineError(Run(dir, "render " + session + " --pose " + dir.File("p50.csv") + " --out " + dir.File("r")),
+                        dir.File("p50.csv") + ": frame 50: not among the inputs' frames 0..0");
+    io::PoseCsvWriter(dir.File("none.csv"), body::DofNames(model));
+    RequireOneLineError(Run(dir, "render " + session + " --pose " + dir.File("none.csv") + " --out " + dir.File("r")),
+                        dir.File("none.csv") + ": no row for the frames 0..0: nothing to draw");
+    CHECK_FALSE(std::filesystem::exists(dir.File("r")));  // refused before writing anything
   }
   SECTION("render without --pose is a usage error") {
     const Result r = Run(dir, "render " + session + " --out " + dir.File("r"));

@@ -71,13 +71,22 @@ TEST_CASE("directory errors") {
 TEST_CASE("a pattern with a first index counts consecutive files") {
   testing::TempDir dir;
   for (int k = 5; k < 9; ++k) WritePng(dir.File(Name("c000", k, ".png")), testing::FrameImage(k));
-  WritePng(dir.File("c0010.png"), testing::FrameImage(10));  // after a gap: not part of the sequence
+  WritePng(dir.File("c0200.png"), testing::FrameImage(20));  // far beyond the end: another take, ignored
   auto source = ImageSequenceSource::FromPattern(dir.File("c%04d.png"), 5);
   REQUIRE(source.frame_count() == 4);
   CHECK(FrameOf(source.Read(0)) == 5);
   CHECK(FrameOf(source.Read(3)) == 8);
   CHECK_THROWS_WITH(ImageSequenceSource::FromPattern(dir.File("c%04d.png"), 0),
                     Catch::Contains("missing first image") && Catch::Contains("c0000.png"));
+}
+
+TEST_CASE("a gap in an uncounted pattern is refused, naming the missing file") {
+  testing::TempDir dir;
+  for (int k : {0, 1, 3}) WritePng(dir.File(std::to_string(k) + ".png"), testing::FrameImage(k));
+  CHECK_THROWS_AS(ImageSequenceSource::FromPattern(dir.File("%d.png"), 0), InputError);
+  CHECK_THROWS_WITH(ImageSequenceSource::FromPattern(dir.File("%d.png"), 0),
+                    dir.File("%d.png") + ": frame 2: missing image '" + dir.File("2.png") + "' while '" +
+                        dir.File("3.png") + "' exists (a gap in the sequence)");
 }
 
 TEST_CASE("a missing frame of a counted pattern names file and frame") {

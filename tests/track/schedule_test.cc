@@ -177,6 +177,7 @@ TEST_CASE("schedule errors name the file and the key") {
              Catch::Contains("round[0].stages[0]: unknown stage 'root'"));
   CHECK_THAT(error("fixed = [\"nose\"]\n"), Catch::Contains("fixed[0]") && Catch::Contains("nose"));
   CHECK_THAT(error("max_evaluations = 0\n"), Catch::Contains("max_evaluations"));
+  CHECK_THAT(error("max_evaluations = 300.5\n"), Catch::Contains("s.toml: max_evaluations: must be a whole number >= 1"));
   CHECK_THAT(error("stages = 3\n"), Catch::Contains("stages: unknown key"));
   CHECK_THAT(error("round = 3\n"), Catch::Contains("round: expected a non-empty array of tables"));
   CHECK_THAT(error("[[stage]]\ndofs = \"root\"\n"), Catch::Contains("stage[0].dofs: expected an array of strings"));

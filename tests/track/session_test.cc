@@ -303,6 +303,15 @@ TEST_CASE("the initial pose: limits, rows, and digitised joint centres fitted by
     camera::WriteImagePoints(s.cameras[1].digitised, {{"l_knee", {10, 20}}});
     CHECK_THROWS_WITH(InitialPose(s, cams), Contains("camera.digitised: only 0 joint centres are seen in >= 2 views"));
   }
+  SECTION("a digitised point outside its camera's image") {
+    s.initial.pose_csv.clear();
+    s.cameras[0].digitised = dir.File("d0.csv");
+    s.cameras[1].digitised = dir.File("d1.csv");
+    camera::WriteImagePoints(s.cameras[0].digitised, {{"l_hip", {10, 20}}, {"r_hip", {30, 20}}});
+    camera::WriteImagePoints(s.cameras[1].digitised, {{"l_hip", {10, 20}}, {"r_hip", {cams[1].width + 5.0, 20}}});
+    CHECK_THROWS_WITH(InitialPose(s, cams), Contains(dir.File("d1.csv") + ": r_hip: point at (") &&
+                                                Contains("is outside the " + std::to_string(cams[1].width) + "x"));
+  }
   SECTION("digitised in three views") {
     const body::Pose truth = testing::TruePose(model, 0);
     const std::vector<glm::dvec3> points = body::JointCentres(model, truth);

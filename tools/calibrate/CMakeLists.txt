@@ -7,4 +7,4 @@ add_executable(ellitrack-calibrate
   cmd_convert.cc
   cmd_check.cc
 )
-target_link_libraries(ellitrack-calibrate PRIVATE ellitrack_camera CLI11::CLI11 ellitrack_warnings ellitrack_options)
+target_link_libraries(ellitrack-calibrate PRIVATE ellitrack_camera ellitrack_io CLI11::CLI11 ellitrack_warnings ellitrack_options)

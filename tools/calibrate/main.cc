@@ -6,8 +6,10 @@
 
 #include "commands.h"
 #include "core/error.h"
+#include "io/quiet_logs.h"
 
 int main(int argc, char** argv) {
+  ellitrack::io::QuietThirdPartyLogs();
   CLI::App app{"ellitrack-calibrate: calibrate, convert and check camera calibrations (see docs/calibration.md)"};
   app.require_subcommand(1);
   ellitrack::calibrate::AddDltCommand(app);
