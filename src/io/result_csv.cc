@@ -1,5 +1,6 @@
 #include "io/result_csv.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -95,6 +96,21 @@ void JointsCsvWriter::Write(int frame, double time, const std::vector<glm::dvec3
   std::vector<double> values;
   for (const auto& c : centres) values.insert(values.end(), {c.x, c.y, c.z});
   writer_.Write(frame, time, values);
+}
+
+void RequireDofColumns(const std::string& path, const std::vector<std::string>& dof_names,
+                       const std::vector<std::string>& names) {
+  for (std::size_t i = 0; i < std::max(names.size(), dof_names.size()); ++i) {
+    const std::string column = "line 1: column " + std::to_string(i + 3);  // after frame, time
+    if (i >= dof_names.size())
+      throw InputError(path, column, "missing DoF '" + names[i] + "' (the model has " + std::to_string(names.size()) +
+                                         " DoF)");
+    if (i >= names.size())
+      throw InputError(path, column, "'" + dof_names[i] + "': the model has only " + std::to_string(names.size()) +
+                                         " DoF");
+    if (dof_names[i] != names[i])
+      throw InputError(path, column, "'" + dof_names[i] + "' where the model has '" + names[i] + "'");
+  }
 }
 
 PoseTable ReadPoseCsv(const std::string& path) { return ToPoseTable(path, ReadFrameCsv(path)); }

@@ -81,6 +81,11 @@ class JointsCsvWriter {
 // Reads pose.csv: the last column must be "score". Errors as ReadFrameCsv,
 // plus InputError(path, "line 1", ...) for a missing score column.
 PoseTable ReadPoseCsv(const std::string& path);
+// Throws InputError "<path>: line 1: column <n>: ..." naming the first DoF
+// column of a pose CSV that differs from `model_dof_names` (missing, extra,
+// or another name), so a pose is never read into the wrong DoF.
+void RequireDofColumns(const std::string& path, const std::vector<std::string>& dof_names,
+                       const std::vector<std::string>& model_dof_names);
 // Reads joints.csv: value columns must come in <name>_x, _y, _z triples.
 JointsTable ReadJointsCsv(const std::string& path);
 

@@ -9,18 +9,7 @@ namespace ellitrack::synth {
 
 Motion LoadMotion(const std::string& path, const body::BodyModel& model) {
   const io::PoseTable table = io::ReadPoseCsv(path);
-  const std::vector<std::string> names = body::DofNames(model);
-  for (std::size_t i = 0; i < std::max(names.size(), table.dof_names.size()); ++i) {
-    const std::string column = "line 1: column " + std::to_string(i + 3);
-    if (i >= table.dof_names.size())
-      throw InputError(path, column, "missing DoF '" + names[i] + "' (the model has " + std::to_string(names.size()) +
-                                         " DoF)");
-    if (i >= names.size())
-      throw InputError(path, column, "'" + table.dof_names[i] + "': the model has only " +
-                                         std::to_string(names.size()) + " DoF");
-    if (table.dof_names[i] != names[i])
-      throw InputError(path, column, "'" + table.dof_names[i] + "' where the model has '" + names[i] + "'");
-  }
+  io::RequireDofColumns(path, table.dof_names, body::DofNames(model));
   if (table.rows.empty()) throw InputError(path, "", "no rows");
   Motion m;
   m.file = path;

@@ -296,8 +296,7 @@ int RunRender(const Session& s, const std::string& pose_csv, const std::string& 
   SessionInputs in(s);
   Warn(warn, in.warnings());
   const io::PoseTable table = io::ReadPoseCsv(pose_csv);
-  if (table.dof_names != body::DofNames(s.model))
-    throw InputError(pose_csv, "line 1", "its DoF columns do not match the model " + s.model_file);
+  io::RequireDofColumns(pose_csv, table.dof_names, body::DofNames(s.model));
   const io::FrameRange range = Range(frames.empty() ? ":" : frames, in.frame_count(), "--frames", "");
   // Every row must have its images (unless --frames picks some), and some row must be drawn.
   int wanted = 0;

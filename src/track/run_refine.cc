@@ -88,8 +88,7 @@ struct SourceRows {
 
 SourceRows ReadSourceRows(const Session& s, const std::string& source, int frame_count) {
   const io::PoseTable table = io::ReadPoseCsv(source);
-  if (table.dof_names != body::DofNames(s.model))
-    throw InputError(source, "line 1", "its DoF columns do not match the model " + s.model_file);
+  io::RequireDofColumns(source, table.dof_names, body::DofNames(s.model));
   SourceRows out;
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
     const io::PoseRow& row = table.rows[i];

@@ -158,8 +158,7 @@ namespace {
 
 body::Pose PoseFromCsv(const Session& s) {
   const io::PoseTable table = io::ReadPoseCsv(s.initial.pose_csv);
-  if (table.dof_names != body::DofNames(s.model))
-    throw InputError(s.file, "initial.pose", s.initial.pose_csv + ": its DoF columns do not match the model's");
+  io::RequireDofColumns(s.initial.pose_csv, table.dof_names, body::DofNames(s.model));
   for (const io::PoseRow& row : table.rows)
     if (!s.initial.frame || row.frame == *s.initial.frame) return body::Pose{row.dof};
   throw InputError(s.file, s.initial.frame ? "initial.frame" : "initial.pose",

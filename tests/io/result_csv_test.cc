@@ -56,6 +56,17 @@ TEST_CASE("pose.csv with an empty or nan DoF cell is refused, naming the line, f
   CHECK(std::isnan(t.rows[0].score));
 }
 
+TEST_CASE("a pose CSV's DoF columns are checked against the model's, naming the first that differs") {
+  const std::vector<std::string> model = {"root_x", "root_y", "hip_flexion"};
+  CHECK_NOTHROW(RequireDofColumns("p.csv", model, model));
+  CHECK_THROWS_WITH(RequireDofColumns("p.csv", {"root_x", "hip_flexion"}, model),
+                    "p.csv: line 1: column 4: 'hip_flexion' where the model has 'root_y'");
+  CHECK_THROWS_WITH(RequireDofColumns("p.csv", {"root_x", "root_y"}, model),
+                    "p.csv: line 1: column 5: missing DoF 'hip_flexion' (the model has 3 DoF)");
+  CHECK_THROWS_WITH(RequireDofColumns("p.csv", {"root_x", "root_y", "hip_flexion", "knee"}, model),
+                    "p.csv: line 1: column 6: 'knee': the model has only 3 DoF");
+}
+
 TEST_CASE("pose.csv resume after a crash mid-row") {
   testing::TempDir dir;
   const std::string p = dir.File("pose.csv");
