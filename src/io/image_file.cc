@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <set>
@@ -71,6 +72,20 @@ cv::Mat ReadImageRgb8(const std::string& path, const std::string& field) {
   const int width = spec.width, height = spec.height, channels = spec.nchannels;
   if (width <= 0 || height <= 0 || channels <= 0)
     throw InputError(path, field, "image has no pixels");
+  // Float data (EXR, float TIFF) may hold nan or inf, which the 8-bit
+  // conversion below would turn into black or white without a word.
+  if (spec.format.is_floating_point()) {
+    std::vector<float> f(static_cast<size_t>(width) * height * channels);
+    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, f.data()))
+      throw InputError(path, field, "cannot read pixels: " + in->geterror());
+    for (size_t i = 0; i < f.size(); ++i)
+      if (!std::isfinite(f[i])) {
+        const size_t p = i / static_cast<size_t>(channels);
+        throw InputError(path, field,
+                         "non-finite pixel value (nan or inf) at x " + std::to_string(p % static_cast<size_t>(width)) +
+                             ", y " + std::to_string(p / static_cast<size_t>(width)));
+      }
+  }
   // Read all channels converted to 8 bits (OpenImageIO rescales 16-bit and
   // float data to the 8-bit range), then map the channel layout to RGB.
   std::vector<unsigned char> data(static_cast<size_t>(width) * height * channels);

@@ -1,6 +1,7 @@
 #include "io/image_file.h"
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -43,6 +44,20 @@ TEST_CASE("16-bit images are scaled to 8 bits with rounding") {
   const cv::Mat back = ReadImageRgb8(dir.File("d.png"));
   CHECK(back.at<cv::Vec3b>(0, 0) == cv::Vec3b(0, 1, 255));
   CHECK(back.at<cv::Vec3b>(0, 1) == cv::Vec3b(100, 0, 1));
+}
+
+TEST_CASE("float images are read, and refused with the pixel named when they hold nan or inf") {
+  testing::TempDir dir;
+  WriteRaw(dir.File("f.exr"), 2, 1, 3, OIIO::TypeDesc::FLOAT, std::vector<float>{0.f, 0.5f, 1.f, 1.f, 0.f, 0.25f});
+  const cv::Mat back = ReadImageRgb8(dir.File("f.exr"));
+  CHECK(back.at<cv::Vec3b>(0, 0) == cv::Vec3b(0, 128, 255));
+  CHECK(back.at<cv::Vec3b>(0, 1) == cv::Vec3b(255, 0, 64));
+  WriteRaw(dir.File("n.exr"), 2, 1, 3, OIIO::TypeDesc::FLOAT, std::vector<float>{0.f, 0.5f, 1.f, 1.f, NAN, 0.25f});
+  CHECK_THROWS_AS(ReadImageRgb8(dir.File("n.exr"), "frame 3"), InputError);
+  CHECK_THROWS_WITH(ReadImageRgb8(dir.File("n.exr"), "frame 3"),
+                    dir.File("n.exr") + ": frame 3: non-finite pixel value (nan or inf) at x 1, y 0");
+  WriteRaw(dir.File("i.exr"), 2, 1, 3, OIIO::TypeDesc::FLOAT, std::vector<float>{INFINITY, 0.f, 0.f, 0.f, 0.f, 0.f});
+  CHECK_THROWS_WITH(ReadImageRgb8(dir.File("i.exr"), "frame 0"), Catch::Contains("at x 0, y 0"));
 }
 
 TEST_CASE("grey is replicated and alpha dropped") {
