@@ -76,7 +76,14 @@ Parsed Parse(const std::string& path, const std::string& content) {
     if (line_number == 1) {
       if (fields.size() < 2 || Trim(fields[0]) != "frame" || Trim(fields[1]) != "time")
         throw InputError(path, "line 1", "header must start with 'frame,time'");
-      for (size_t c = 2; c < fields.size(); ++c) parsed.table.names.emplace_back(Trim(fields[c]));
+      for (size_t c = 2; c < fields.size(); ++c) {
+        const std::string name(Trim(fields[c]));
+        for (size_t k = 0; k < parsed.table.names.size(); ++k)
+          if (parsed.table.names[k] == name)
+            throw InputError(path, "line 1: column " + std::to_string(c + 1),
+                             "duplicate column '" + name + "' (also column " + std::to_string(k + 3) + ")");
+        parsed.table.names.push_back(name);
+      }
       field_count = fields.size();
       parsed.header_end = pos;
       continue;

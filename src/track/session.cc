@@ -183,6 +183,8 @@ Session ParseSession(const std::string& toml_text, const std::string& path, cons
 }
 
 Session LoadSession(const std::string& path, const std::string& default_model) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path, "", "is a folder, not a session file (TOML)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot read the session file");
   std::ostringstream text;

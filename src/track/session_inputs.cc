@@ -166,7 +166,14 @@ body::Pose PoseFromCsv(const Session& s) {
                                    : s.initial.pose_csv + " has no rows");
 }
 
+std::string KnownList(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
 body::Pose PoseFromDigitised(const Session& s, const camera::CameraSet& cameras) {
+  const std::vector<std::string> known = body::PointNames(s.model);
   std::map<std::string, std::vector<camera::Observation>> by_name;
   for (std::size_t i = 0; i < s.cameras.size(); ++i) {
     if (s.cameras[i].digitised.empty()) continue;
@@ -178,14 +185,13 @@ body::Pose PoseFromDigitised(const Session& s, const camera::CameraSet& cameras)
                          "point at (" + track::ShortestDouble(p.uv.x) + ", " + track::ShortestDouble(p.uv.y) + ") is outside the " +
                              std::to_string(cam.width) + "x" + std::to_string(cam.height) +
                              " image of camera '" + cam.name + "': coordinates not in pixels, or another camera's file?");
+      if (std::find(known.begin(), known.end(), p.name) == known.end())
+        throw InputError(s.cameras[i].digitised, p.name, "unknown joint centre (the model's: " + KnownList(known) + ")");
       by_name[p.name].push_back({i, p.uv});
     }
   }
-  const std::vector<std::string> known = body::PointNames(s.model);
   std::map<std::string, glm::dvec3> points;
   for (const auto& [name, obs] : by_name) {
-    if (std::find(known.begin(), known.end(), name) == known.end())
-      throw InputError(s.file, "camera.digitised", "unknown joint centre '" + name + "'");
     if (obs.size() >= 2) points[name] = camera::Triangulate(cameras, obs);
   }
   if (points.size() < 3)

@@ -67,6 +67,13 @@ TEST_CASE("a pose CSV's DoF columns are checked against the model's, naming the 
                     "p.csv: line 1: column 6: 'knee': the model has only 3 DoF");
 }
 
+TEST_CASE("a duplicated column is refused, naming both") {
+  testing::TempDir dir;
+  testing::WriteText(dir.File("d.csv"), "frame,time,root_x,root_x,score\n0,0,1,2,5\n");
+  CHECK_THROWS_WITH(ReadPoseCsv(dir.File("d.csv")),
+                    dir.File("d.csv") + ": line 1: column 4: duplicate column 'root_x' (also column 3)");
+}
+
 TEST_CASE("pose.csv resume after a crash mid-row") {
   testing::TempDir dir;
   const std::string p = dir.File("pose.csv");

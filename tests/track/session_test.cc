@@ -193,6 +193,11 @@ TEST_CASE("a camera name is used once: it picks the calibration's camera") {
             .empty());
 }
 
+TEST_CASE("a folder given as the session file is named as such") {
+  test_support::TempDir dir;
+  CHECK_THROWS_WITH(LoadSession(dir.path(), kDefaultModel), dir.path() + ": is a folder, not a session file (TOML)");
+}
+
 TEST_CASE("a missing session file is an error naming it") {
   CHECK_THROWS_WITH(LoadSession("/no/such/session.toml", kDefaultModel),
                     Catch::Matchers::Contains("/no/such/session.toml: cannot read the session file"));
@@ -302,6 +307,14 @@ TEST_CASE("the initial pose: limits, rows, and digitised joint centres fitted by
     camera::WriteImagePoints(s.cameras[0].digitised, {{"l_hip", {10, 20}}, {"r_hip", {30, 20}}});
     camera::WriteImagePoints(s.cameras[1].digitised, {{"l_knee", {10, 20}}});
     CHECK_THROWS_WITH(InitialPose(s, cams), Contains("camera.digitised: only 0 joint centres are seen in >= 2 views"));
+  }
+  SECTION("an unknown joint centre in a digitised file names that file") {
+    s.initial.pose_csv.clear();
+    s.cameras[0].digitised = dir.File("d0.csv");
+    s.cameras[1].digitised = dir.File("d1.csv");
+    camera::WriteImagePoints(s.cameras[0].digitised, {{"l_hip", {10, 20}}, {"r_hip", {30, 20}}});
+    camera::WriteImagePoints(s.cameras[1].digitised, {{"l_hip", {10, 20}}, {"rooot", {20, 20}}});
+    CHECK_THROWS_WITH(InitialPose(s, cams), Contains(dir.File("d1.csv") + ": rooot: unknown joint centre (the model's: "));
   }
   SECTION("a digitised point outside its camera's image") {
     s.initial.pose_csv.clear();

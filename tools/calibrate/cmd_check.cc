@@ -84,7 +84,9 @@ void AddCheckCommand(CLI::App& app) {
   cmd->add_option("--points2d", o->points2d, "NAME=file: digitised name,u,v (pixels) for camera NAME");
   cmd->add_option("--image", o->images, "NAME=file: image of camera NAME to annotate");
   cmd->add_option("--out-dir", o->out_dir, "directory for check_<camera>.png")->capture_default_str();
-  cmd->add_option("--axis-length", o->axis_length, "length of the drawn world axes, metres")->capture_default_str();
+  cmd->add_option("--axis-length", o->axis_length, "length of the drawn world axes, metres")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->callback([o] { Run(*o); });
 }
 
