@@ -114,6 +114,10 @@ SessionInputs::SessionInputs(const Session& s) {
   }
   for (std::size_t i = 0; i < s.cameras.size() && !s.cameras[i].background.empty(); ++i) {
     cv::Mat bg = io::ReadImageRgb8(s.cameras[i].background, "background");
+    if (bg.size() != sources_[i]->size() && bg.size() == cv::Size(matched[i].width, matched[i].height))
+      throw InputError(sources_[i]->name(), "frame 0",  // background and calibration agree: the frames differ
+                       "size " + io::SizeText(sources_[i]->size()) + " differs from the background's and the "
+                       "calibration's " + io::SizeText(bg.size()));
     if (bg.size() != sources_[i]->size())
       throw InputError(s.cameras[i].background, "background",
                        "size " + io::SizeText(bg.size()) + " differs from the images' " +

@@ -251,6 +251,12 @@ TEST_CASE("inputs: cameras by name or position, count mismatch and size checks")
     CHECK_THROWS_WITH(SessionInputs(LoadSession(path, kDefaultModel)),
                       Contains("camera[0].name: no camera 'back'"));
   }
+  SECTION("frames smaller than their background and calibration: the frames are named") {
+    io::WritePng(dir.File("front/0000.png"), cv::Mat(64, 96, CV_8UC3, cv::Scalar(10, 20, 30)));
+    CHECK_THROWS_WITH(SessionInputs(LoadSession(path, kDefaultModel)),
+                      Contains("front/%04d.png: frame 0: size 96x64 differs from the background's and the "
+                               "calibration's 96x72"));
+  }
   SECTION("frames a little smaller than the calibration (codec padding) are accepted with a warning") {
     camera::CameraSet cams = camera::ReadCalibToml(dir.File("Calib.toml"));
     cams[0].height += 8;
