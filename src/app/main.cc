@@ -22,8 +22,13 @@ int main(int argc, char** argv) {
   ellitrack::app::AddDemoCommand(app);
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {  // a usage error: one line, exit 1, as every other error
+    std::fprintf(stderr, "ellitrack: error: %s (see --help)\n", e.what());
+    return 1;
   } catch (const ellitrack::app::ExitCode& e) {
     return e.code;
   } catch (const ellitrack::Error& e) {

@@ -142,10 +142,11 @@ TEST_CASE("ellitrack track fails with one line and exit code 1") {
                         dir.File("none.csv") + ": no row for the frames 0..0: nothing to draw");
     CHECK_FALSE(std::filesystem::exists(dir.File("r")));  // refused before writing anything
   }
-  SECTION("render without --pose is a usage error") {
-    const Result r = Run(dir, "render " + session + " --out " + dir.File("r"));
-    CHECK(r.code != 0);
-    CHECK_THAT(r.err, Contains("--pose"));
+  SECTION("render without --pose is a usage error: one line, exit 1") {
+    RequireOneLineError(Run(dir, "render " + session + " --out " + dir.File("r")), "--pose");
+  }
+  SECTION("an unexpected argument is a usage error: one line, exit 1") {
+    RequireOneLineError(Run(dir, "track " + session + " extra.toml"), "not expected: extra.toml (see --help)");
   }
 }
 

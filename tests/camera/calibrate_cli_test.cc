@@ -127,6 +127,25 @@ TEST_CASE("calibrate fails with one line and a non-zero exit on bad input") {
   r = Run(dir, "convert " + testing::DemoCalibrationDir() + "/Calib.qca.txt " + dir.File("out.qca.txt"));
   CHECK(r.code == 1);
   CHECK_THAT(r.err, Catch::Contains("import-only"));
+
+  // Usage errors too: one line, exit 1.
+  r = Run(dir, "check " + dir.File("x.toml") + " --axis-length nan");
+  CHECK(r.code == 1);
+  CHECK(OneLine(r.err));
+  CHECK_THAT(r.err, Catch::Contains("--axis-length: must be a positive length in metres, got 'nan'"));
+
+  // An output folder that cannot be made: one line naming it, not an abort.
+  WriteScene(dir, 12);
+  REQUIRE(Run(dir, "dlt --control " + dir.File("control.csv") + " --camera left=" + dir.File("left.csv") +
+                       " --size 1280x720 --out " + dir.File("Calib.toml"))
+              .code == 0);
+  std::ofstream(dir.File("afile")) << "x";
+  cv::imwrite(dir.File("left.png"), cv::Mat(720, 1280, CV_8UC3, cv::Scalar(60, 60, 60)));
+  r = Run(dir, "check " + dir.File("Calib.toml") + " --image left=" + dir.File("left.png") + " --out-dir " +
+                   dir.File("afile"));
+  CHECK(r.code == 1);
+  CHECK(OneLine(r.err));
+  CHECK_THAT(r.err, Catch::Contains(dir.File("afile") + ": --out-dir: cannot create the folder"));
 }
 
 TEST_CASE("calibrate convert imports the demo Qualisys file") {

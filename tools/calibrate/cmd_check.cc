@@ -1,5 +1,6 @@
 // ellitrack-calibrate check CALIB: reprojection report of digitised control
 // points and annotated PNGs (measured vs reprojected points, world axes).
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -86,7 +87,14 @@ void AddCheckCommand(CLI::App& app) {
   cmd->add_option("--out-dir", o->out_dir, "directory for check_<camera>.png")->capture_default_str();
   cmd->add_option("--axis-length", o->axis_length, "length of the drawn world axes, metres")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check([](const std::string& text) {
+        double v = 0;
+        try {
+          v = std::stod(text);
+        } catch (const std::exception&) {
+        }
+        return v > 0 && std::isfinite(v) ? std::string() : "must be a positive length in metres, got '" + text + "'";
+      });
   cmd->callback([o] { Run(*o); });
 }
 

@@ -18,8 +18,13 @@ int main(int argc, char** argv) {
   ellitrack::calibrate::AddCheckCommand(app);
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {  // a usage error: one line, exit 1, as every other error
+    std::cerr << "ellitrack-calibrate: " << e.what() << " (see --help)\n";
+    return 1;
   } catch (const ellitrack::Error& e) {
     std::cerr << "ellitrack-calibrate: " << e.what() << "\n";
     return 1;
