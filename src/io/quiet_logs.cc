@@ -2,7 +2,6 @@
 
 #include <cstdlib>
 
-#include <OpenImageIO/imageio.h>
 #include <opencv2/core/utils/logger.hpp>
 
 namespace ellitrack::io {
@@ -10,7 +9,6 @@ namespace ellitrack::io {
 void QuietThirdPartyLogs() {
   if (!std::getenv("OPENCV_LOG_LEVEL")) cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);  // AV_LOG_QUIET; read when OpenCV first opens a video
-  OIIO::attribute("oiio:print_uncaught_errors", 0);
 }
 
 }  // namespace ellitrack::io
