@@ -230,7 +230,7 @@ void AddDemoCommand(CLI::App& app) {
   cmd->add_option("--smoothness", args->smoothness,
                   "Refinements' smoothness weights, comma-separated (default: the session's refine.smoothness)")
       ->delimiter(',')
-      ->check(CLI::Range(0.0, 1e9));
+      ->check(FiniteRange(0.0, 1e9));
   cmd->add_option("--sweeps", args->sweeps, "Tracking sweeps before the refinements (default: the session's refine.sweeps)")
       ->check(CLI::Range(0, 100));
   cmd->add_option("--device", args->device, "Vulkan device name (substring), or 'cpu' for the CPU twin");

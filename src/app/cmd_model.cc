@@ -78,9 +78,9 @@ void AddModelCommand(CLI::App& app) {
   cmd->add_option("--yeadon", opt->request.yeadon_path,
                   "Yeadon (1990) measurement file in the yeadon package's format: rebuilds the geometry");
   cmd->add_option("--stature", opt->request.stature_m, "Scale proportionally to this stature (m)")
-      ->check(CLI::Range(0.3, 3.0));
+      ->check(FiniteRange(0.3, 3.0));
   cmd->add_option("--mass", opt->request.mass_kg, "Scale the girths to this total mass (kg)")
-      ->check(CLI::Range(1.0, 500.0));
+      ->check(FiniteRange(1.0, 500.0));
   cmd->add_option("--out", opt->out, "Write the resulting model file (TOML)");
   cmd->add_option("--preview", opt->preview, "Write front and left views of the pose (PNG), drawn by the renderer");
   cmd->add_option("--set", opt->set, "DOF=VALUE for the preview pose (degrees, metres), e.g. l_knee_flexion=60")

@@ -24,8 +24,28 @@
 #include "app/commands.h"
 #include "track/run.h"
 #include "track/session.h"
+#include "track/toml_fields.h"
 
 namespace ellitrack::app {
+
+CLI::Validator FiniteRange(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) {
+        double v = 0;
+        try {
+          std::size_t used = 0;
+          v = std::stod(text, &used);
+          if (used != text.size()) return "'" + text + "' is not a number";
+        } catch (const std::exception&) {
+          return "'" + text + "' is not a number";
+        }
+        if (!(v >= lo && v <= hi))  // false for nan
+          return "value " + text + " is not a finite number in " + track::ShortestDouble(lo) + " .. " +
+                 track::ShortestDouble(hi);
+        return std::string();
+      },
+      "FLOAT in [" + track::ShortestDouble(lo) + ", " + track::ShortestDouble(hi) + "]");
+}
 
 std::string AssetPath(const std::string& relative) {
   const char* dir = std::getenv("ELLITRACK_ASSET_DIR");
@@ -155,7 +175,7 @@ void AddRefineCommand(CLI::App& app) {
   cmd->add_option("--smoothness", args->run.smoothness,
                   "Refinements' smoothness weights, comma-separated (default: the session's refine.smoothness)")
       ->delimiter(',')
-      ->check(CLI::Range(0.0, 1e9));
+      ->check(FiniteRange(0.0, 1e9));
   cmd->add_option("--sweeps", args->run.sweeps,
                   "Tracking sweeps before the refinements, the first backward (default: the session's refine.sweeps)")
       ->check(CLI::Range(0, 100));

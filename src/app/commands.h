@@ -35,6 +35,9 @@ struct ExitCode {
   int code = 0;
 };
 
+// CLI11 validator: a finite number in [lo, hi] (CLI::Range lets nan through).
+CLI::Validator FiniteRange(double lo, double hi);
+
 // A one-line progress bar on stderr (frames done, fields/s, ETA).
 void PrintProgress(const track::Progress& p);
 void PrintRefineProgress(const track::RefineProgress& p);

@@ -78,6 +78,10 @@ void Validate(const Camera& c, const std::string& file) {
   if (OrthonormalityError(r) > 1e-6 || glm::determinant(r) < 0.0) {
     throw InputError(file, who + ".rotation", "not a rotation (orthonormal, det +1)");
   }
+  // Metres: a camera 1000 km from the origin is a unit slip (mm, um) or garbage.
+  if (!(glm::length(c.cam_from_world.translation) <= kMaxCameraDistanceM))
+    throw InputError(file, who + ".translation",
+                     "the camera is more than 1000 km from the world origin: translations must be in metres");
 }
 
 void ValidateSet(const CameraSet& cameras, const std::string& file) {

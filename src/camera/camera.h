@@ -48,9 +48,12 @@ bool DistortionMonotonic(const Camera& camera);
 // A set of cameras, in file order. Names are unique (checked by ValidateSet).
 using CameraSet = std::vector<Camera>;
 
+// Largest |translation| (= camera centre distance, metres) Validate accepts.
+inline constexpr double kMaxCameraDistanceM = 1e6;
 // Throws InputError(file, "<camera name>.<field>", why) when a camera is not
-// usable: non-finite values, non-positive size or focal length, a rotation
-// that is not orthonormal with det +1, an empty name.
+// usable: non-finite values, non-positive size, a focal length below 1 px,
+// a rotation that is not orthonormal with det +1, a camera farther than
+// kMaxCameraDistanceM from the origin, an empty name.
 void Validate(const Camera& camera, const std::string& file);
 // Validate() every camera, and that the set is non-empty with unique names.
 void ValidateSet(const CameraSet& cameras, const std::string& file);

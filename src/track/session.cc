@@ -62,6 +62,8 @@ void ParseScore(const Fields& f, Session& s) {
   f.CheckKeys({"rgb", "norm", "background", "uncovered_cost"});
   s.score.weights.rgb = f.NonNegative("rgb", s.score.weights.rgb);
   s.score.weights.norm = f.NonNegative("norm", s.score.weights.norm);
+  if (s.score.weights.rgb == 0 && s.score.weights.norm == 0)
+    f.Fail("rgb", "rgb and norm are both 0: the score would compare nothing");
   s.score.uncovered_cost = f.NonNegative("uncovered_cost", s.score.uncovered_cost);
   s.background = f.Bool("background");
   bool all = true;

@@ -145,6 +145,14 @@ TEST_CASE("ellitrack track fails with one line and exit code 1") {
   SECTION("render without --pose is a usage error: one line, exit 1") {
     RequireOneLineError(Run(dir, "render " + session + " --out " + dir.File("r")), "--pose");
   }
+  SECTION("nan option values are refused (CLI11's ranges let nan through)") {
+    RequireOneLineError(Run(dir, "refine " + session + " --smoothness 0,nan"),
+                        "--smoothness: value nan is not a finite number in 0 .. 1e+09");
+    RequireOneLineError(Run(dir, "model " + std::string(ELLITRACK_DEFAULT_SOURCE_DIR) +
+                                     "/assets/models/adult.toml --stature nan --out " + dir.File("m.toml")),
+                        "--stature: value nan is not a finite number in 0.3 .. 3");
+    CHECK_FALSE(std::filesystem::exists(dir.File("m.toml")));
+  }
   SECTION("an unexpected argument is a usage error: one line, exit 1") {
     RequireOneLineError(Run(dir, "track " + session + " extra.toml"), "not expected: extra.toml (see --help)");
   }

@@ -89,6 +89,9 @@ TEST_CASE("Validate rejects nonsense cameras with the field named") {
   bad.fy = 1e-300;  // positive, but not in pixels
   CHECK_THROWS_WITH(Validate(bad, "f.toml"), Catch::Contains("f.toml: c1.matrix: focal lengths below 1 pixel"));
   bad = c;
+  bad.cam_from_world.translation = glm::dvec3(1e308);  // finite, but not metres
+  CHECK_THROWS_WITH(Validate(bad, "f.toml"), Catch::Contains("f.toml: c1.translation: the camera is more than 1000 km"));
+  bad = c;
   bad.width = 0;
   CHECK_THROWS_AS(Validate(bad, "f.toml"), InputError);
   CHECK_THROWS_WITH(ValidateSet({c, c}, "f.toml"), Catch::Contains("appears twice"));

@@ -181,6 +181,9 @@ TEST_CASE("session numbers must be finite: nan and inf are refused for every key
              Contains("track.stage[0].step_m: must be a finite number"));
   CHECK_THAT(ParseError(kMinimal + "[refine]\nsmoothness = [0, inf]\n"), Contains("refine.smoothness: must hold finite numbers"));
   CHECK(Parse(kMinimal + "[score]\nrgb = 2.5\n").score.weights.rgb == 2.5);  // finite numbers still pass
+  CHECK_THAT(ParseError(kMinimal + "[score]\nrgb = 0\nnorm = 0\n"),
+             Contains("session.toml: score.rgb: rgb and norm are both 0: the score would compare nothing"));
+  CHECK(Parse(kMinimal + "[score]\nrgb = 0\n").score.weights.rgb == 0.0);  // one of them is enough
 }
 
 TEST_CASE("a camera name is used once: it picks the calibration's camera") {
