@@ -93,13 +93,14 @@ void ValidateSet(const CameraSet& cameras, const std::string& file) {
   }
 }
 
-size_t FindCamera(const CameraSet& cameras, const std::string& name, const std::string& file) {
+size_t FindCamera(const CameraSet& cameras, const std::string& name, const std::string& file,
+                  const std::string& field) {
   for (size_t i = 0; i < cameras.size(); ++i) {
     if (cameras[i].name == name) return i;
   }
   std::string known;
   for (const Camera& c : cameras) known += (known.empty() ? "" : ", ") + c.name;
-  throw InputError(file, "name", "no camera named '" + name + "' (cameras: " + known + ")");
+  throw InputError(file, field, "no camera named '" + name + "' (cameras: " + known + ")");
 }
 
 cv::Matx33d ToCv(const glm::dmat3& m) {

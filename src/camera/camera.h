@@ -58,8 +58,10 @@ void Validate(const Camera& camera, const std::string& file);
 // Validate() every camera, and that the set is non-empty with unique names.
 void ValidateSet(const CameraSet& cameras, const std::string& file);
 
-// Index of the camera named `name`, or throws InputError(file, "name", ...).
-size_t FindCamera(const CameraSet& cameras, const std::string& name, const std::string& file);
+// Index of the camera named `name`, or throws InputError(file, field, ...);
+// `field` says where the name came from (a key, or an option such as "--image").
+size_t FindCamera(const CameraSet& cameras, const std::string& name, const std::string& file,
+                  const std::string& field = "name");
 
 // Projects a world point (metres) to distorted pixel coordinates. Returns
 // nullopt for points on or behind the camera plane (z_cam <= 0).

@@ -134,11 +134,17 @@ TEST_CASE("calibrate fails with one line and a non-zero exit on bad input") {
   CHECK(OneLine(r.err));
   CHECK_THAT(r.err, Catch::Contains("--axis-length: must be a positive length in metres, got 'nan'"));
 
-  // An output folder that cannot be made: one line naming it, not an abort.
+  // An unknown camera name names the option it came from.
   WriteScene(dir, 12);
   REQUIRE(Run(dir, "dlt --control " + dir.File("control.csv") + " --camera left=" + dir.File("left.csv") +
                        " --size 1280x720 --out " + dir.File("Calib.toml"))
               .code == 0);
+  r = Run(dir, "check " + dir.File("Calib.toml") + " --image back=" + dir.File("left.png"));
+  CHECK(r.code == 1);
+  CHECK(OneLine(r.err));
+  CHECK_THAT(r.err, Catch::Contains(dir.File("Calib.toml") + ": --image: no camera named 'back' (cameras: left)"));
+
+  // An output folder that cannot be made: one line naming it, not an abort.
   std::ofstream(dir.File("afile")) << "x";
   cv::imwrite(dir.File("left.png"), cv::Mat(720, 1280, CV_8UC3, cv::Scalar(60, 60, 60)));
   r = Run(dir, "check " + dir.File("Calib.toml") + " --image left=" + dir.File("left.png") + " --out-dir " +

@@ -40,7 +40,7 @@ void Run(const CheckOptions& o) {
   if (!points2d.empty() && control.empty()) throw InputError("command line", "--points2d", "needs --points3d");
   std::map<std::string, CameraReport> reports;
   for (const auto& [name, file] : points2d) {
-    const Camera& c = cameras[FindCamera(cameras, name, o.calib)];
+    const Camera& c = cameras[FindCamera(cameras, name, o.calib, "--points2d")];
     const CameraReport r = ReprojectionReport(c, control, ReadImagePoints(file), file);
     std::cout << "\nreprojection, camera " << name << " (" << file << "):\n";
     for (const PointResidual& p : r.points) {
@@ -57,7 +57,7 @@ void Run(const CheckOptions& o) {
   }
   if (!o.images.empty()) CreateFolder(o.out_dir, "--out-dir");
   for (const auto& [name, file] : ParseNamed(o.images, "--image")) {
-    const Camera& c = cameras[FindCamera(cameras, name, o.calib)];
+    const Camera& c = cameras[FindCamera(cameras, name, o.calib, "--image")];
     const cv::Mat image = cv::imread(file, cv::IMREAD_COLOR);
     if (image.empty()) throw InputError(file, "", "cannot read image");
     if (image.cols != c.width || image.rows != c.height) {
