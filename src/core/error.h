@@ -21,7 +21,8 @@ class Error : public std::runtime_error {
 class InputError : public Error {
  public:
   using Error::Error;
-  // "<file>: <field>: <what>"; an empty field is left out.
+  // "<file>: <field>: <what>"; an empty field is left out; line breaks in
+  // `what` become "; " so the message stays one line.
   InputError(const std::string& file, const std::string& field, const std::string& what);
 };
 
