@@ -72,10 +72,15 @@ cv::Mat ReadImageRgb8(const std::string& path, const std::string& field) {
   const int width = spec.width, height = spec.height, channels = spec.nchannels;
   if (width <= 0 || height <= 0 || channels <= 0)
     throw InputError(path, field, "image has no pixels");
-  // Float data (EXR, float TIFF) may hold nan or inf, which the 8-bit
-  // conversion below would turn into black or white without a word.
+  // Read all channels converted to 8 bits (OpenImageIO rescales 16-bit and
+  // float data to the 8-bit range), then map the channel layout to RGB.
+  // Float data (EXR, float TIFF) is read as float first and checked: nan or
+  // inf would otherwise become black or white without a word; OpenImageIO's
+  // own conversion then makes the 8 bits (the file is read once).
+  const size_t count = static_cast<size_t>(width) * height * channels;
+  std::vector<unsigned char> data(count);
   if (spec.format.is_floating_point()) {
-    std::vector<float> f(static_cast<size_t>(width) * height * channels);
+    std::vector<float> f(count);
     if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, f.data()))
       throw InputError(path, field, "cannot read pixels: " + in->geterror());
     for (size_t i = 0; i < f.size(); ++i)
@@ -85,11 +90,10 @@ cv::Mat ReadImageRgb8(const std::string& path, const std::string& field) {
                          "non-finite pixel value (nan or inf) at x " + std::to_string(p % static_cast<size_t>(width)) +
                              ", y " + std::to_string(p / static_cast<size_t>(width)));
       }
-  }
-  // Read all channels converted to 8 bits (OpenImageIO rescales 16-bit and
-  // float data to the 8-bit range), then map the channel layout to RGB.
-  std::vector<unsigned char> data(static_cast<size_t>(width) * height * channels);
-  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, data.data())) {
+    if (!OIIO::convert_pixel_values(OIIO::TypeDesc::FLOAT, f.data(), OIIO::TypeDesc::UINT8, data.data(),
+                                    static_cast<int>(count)))
+      throw InputError(path, field, "cannot convert the float pixels to 8 bits");
+  } else if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, data.data())) {
     throw InputError(path, field, "cannot read pixels: " + in->geterror());
   }
   in->close();
