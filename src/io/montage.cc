@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "core/folder.h"
 #include "io/frame_source.h"
 #include "io/image_file.h"
 
@@ -42,9 +43,7 @@ void MontageVideoWriter::Open(cv::Size size) {
   const int fourcc = cv::VideoWriter::fourcc(c[0], c[1], c[2], c[3]);
   if (!video_.open(path_, cv::CAP_FFMPEG, fourcc, options_.fps, size, true) || !video_.isOpened()) {
     fell_back_ = true;
-    std::error_code ec;
-    std::filesystem::create_directories(png_dir_, ec);
-    if (ec) throw InputError(png_dir_, "", "cannot create PNG fallback directory: " + ec.message());
+    CreateFolder(png_dir_, "montage PNG fallback folder");
     note_ = path_ + ": OpenCV cannot write codec " + c + " here; writing a PNG sequence to " + png_dir_ + " instead";
   }
   opened_ = true;

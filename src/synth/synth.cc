@@ -13,6 +13,7 @@
 #include "camera/calib_toml.h"
 #include "camera/points_csv.h"
 #include "core/error.h"
+#include "core/folder.h"
 #include "io/frame_source.h"
 #include "io/image_file.h"
 #include "io/result_csv.h"
@@ -91,13 +92,7 @@ SynthResult WriteSynthSequence(const Scene& scene, const body::BodyModel& model,
   const std::vector<engine::View> views = SceneViews(scene);
   std::vector<std::string> folders = {"background", "digitised"};
   for (const SceneCamera& c : scene.cameras) folders.push_back(c.name);
-  for (const std::string& sub : folders) {
-    std::error_code ec;
-    const fs::path folder = fs::path(dir) / sub;
-    fs::create_directories(folder, ec);
-    if (ec || !fs::is_directory(folder))
-      throw InputError(folder.string(), "", "cannot create the folder" + (ec ? ": " + ec.message() : std::string()));
-  }
+  for (const std::string& sub : folders) CreateFolder((fs::path(dir) / sub).string(), "output folder");
 
   const TargetBody target = MakeTargetBody(model, options.body);
   const std::vector<std::string> dof_names = body::DofNames(model), point_names = body::PointNames(model);
