@@ -170,7 +170,8 @@ body::Pose PoseFromCsv(const Session& s) {
                                    : s.initial.pose_csv + " has no rows");
 }
 
-std::string KnownList(const std::vector<std::string>& names) {
+// "a, b, c".
+std::string CommaList(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
   return out;
@@ -190,7 +191,7 @@ body::Pose PoseFromDigitised(const Session& s, const camera::CameraSet& cameras)
                              std::to_string(cam.width) + "x" + std::to_string(cam.height) +
                              " image of camera '" + cam.name + "': coordinates not in pixels, or another camera's file?");
       if (std::find(known.begin(), known.end(), p.name) == known.end())
-        throw InputError(s.cameras[i].digitised, p.name, "unknown joint centre (the model's: " + KnownList(known) + ")");
+        throw InputError(s.cameras[i].digitised, p.name, "unknown joint centre (the model's: " + CommaList(known) + ")");
       by_name[p.name].push_back({i, p.uv});
     }
   }
@@ -210,9 +211,7 @@ body::Pose InitialPose(const Session& session, const camera::CameraSet& cameras)
   const body::Pose pose = session.initial.pose_csv.empty() ? PoseFromDigitised(session, cameras) : PoseFromCsv(session);
   const std::vector<std::string> bad = body::LimitViolations(session.model, pose);
   if (!bad.empty()) {
-    std::string list;
-    for (const std::string& b : bad) list += (list.empty() ? "" : ", ") + b;
-    throw InputError(session.file, "initial", "initial pose outside the limits: " + list);
+    throw InputError(session.file, "initial", "initial pose outside the limits: " + CommaList(bad));
   }
   return pose;
 }
