@@ -8,6 +8,7 @@ add_library(ellitrack_track STATIC
   refine.cc
   prediction.cc
   moves.cc
+  split.cc
   frame_tracker.cc
   lighting_toml.cc
   session.cc

@@ -18,6 +18,7 @@
 #include "track/run.h"
 #include "track/run_support.h"
 #include "track/session_inputs.h"
+#include "track/split.h"
 
 namespace ellitrack::track {
 
@@ -233,28 +234,38 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   // refinements and the current one; each file replaced whole, summary.json
   // last (it names the passes the other files hold).
   std::vector<Estimates> finished;
+  // The rows last written (each row's pick), which the long-axis split ends with.
+  Estimates written;
+  auto write_rows = [&](const Estimates& e) {
+    ReplaceFile((out / "pose.csv").string(), [&](const std::string& path) {
+      io::PoseCsvWriter w(path, body::DofNames(s.model));
+      for (std::size_t i = 0; i < rows; ++i) w.Write(frames[i], times[i], e.poses[i].dof, e.scores[i]);
+    });
+    ReplaceFile((out / "joints.csv").string(), [&](const std::string& path) {
+      io::JointsCsvWriter w(path, body::PointNames(s.model));
+      for (std::size_t i = 0; i < rows; ++i) w.Write(frames[i], times[i], body::JointCentres(s.model, e.poses[i]));
+    });
+    if (s.output.sensitivity)
+      ReplaceFile((out / "sensitivity.csv").string(), [&](const std::string& path) {
+        io::FrameCsvWriter w(path, SensitivityColumns(s.model), io::FrameCsvWriter::Mode::kCreate);
+        for (std::size_t i = 0; i < rows; ++i) w.Write(frames[i], times[i], e.sensitivity[i]);
+      });
+    io::WriteFileAtomically((out / "summary.json").string(), json.dump(2) + "\n");
+  };
   auto write_files = [&](const Estimates& current) {
     std::vector<const Estimates*> runs;
     for (const Estimates& e : finished) runs.push_back(&e);
     runs.push_back(&current);
     summary.picked = PickLowest(runs);
-    auto at = [&](std::size_t i) -> const Estimates& { return *runs[static_cast<std::size_t>(summary.picked[i])]; };
-    ReplaceFile((out / "pose.csv").string(), [&](const std::string& path) {
-      io::PoseCsvWriter w(path, body::DofNames(s.model));
-      for (std::size_t i = 0; i < rows; ++i) w.Write(frames[i], times[i], at(i).poses[i].dof, at(i).scores[i]);
-    });
-    ReplaceFile((out / "joints.csv").string(), [&](const std::string& path) {
-      io::JointsCsvWriter w(path, body::PointNames(s.model));
-      for (std::size_t i = 0; i < rows; ++i)
-        w.Write(frames[i], times[i], body::JointCentres(s.model, at(i).poses[i]));
-    });
-    if (s.output.sensitivity)
-      ReplaceFile((out / "sensitivity.csv").string(), [&](const std::string& path) {
-        io::FrameCsvWriter w(path, SensitivityColumns(s.model), io::FrameCsvWriter::Mode::kCreate);
-        for (std::size_t i = 0; i < rows; ++i) w.Write(frames[i], times[i], at(i).sensitivity[i]);
-      });
+    written = current;
+    for (std::size_t i = 0; i < rows; ++i) {
+      const Estimates& from = *runs[static_cast<std::size_t>(summary.picked[i])];
+      written.poses[i] = from.poses[i];
+      written.scores[i] = from.scores[i];
+      written.sensitivity[i] = from.sensitivity[i];
+    }
     json["picked"] = summary.picked;
-    io::WriteFileAtomically((out / "summary.json").string(), json.dump(2) + "\n");
+    write_rows(written);
   };
 
   const int total_passes = sweeps + passes * static_cast<int>(variants.size());  // progress: the sweeps first
@@ -397,6 +408,39 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   if (!summary.interrupted && replayed < journal.entries().size())
     throw InputError(journal_path, "line " + std::to_string(replayed + 2),
                      "entries beyond this refinement's passes: refine without --resume to start again");
+  // The long-axis split of the rows written (track/split.h), once at the
+  // end: the searches never see it (split poses fed to the next frame's
+  // extrapolation sent an arm to the other side of its angle sequence,
+  // docs/track.md session 12). Not journaled: a resumed run does it again.
+  if (!summary.interrupted && !written.poses.empty() && !s.schedule.split.turns.empty()) {
+    ScoreOptions images_only = s.score;
+    images_only.prior.reset();
+    const std::uint64_t all_segments = s.schedule.RenderedSegments(s.schedule.rounds.size(), 0);
+    nlohmann::json per_frame = nlohmann::json::array();
+    FramePrefetcher prefetch(in, frames.back() + 1);
+    for (std::size_t i = 0; i < rows && !stop_requested(); ++i) {
+      engine.engine->SetImages(prefetch.Get(frames[i], i + 1 < rows ? frames[i + 1] : -1));
+      EngineObjective objective(*engine.engine, s.model, images_only);
+      const body::Pose one[] = {written.poses[i]};
+      const double before = objective.Evaluate(one, all_segments, 0)[0];
+      const SplitResult split =
+          SplitLongAxis(objective, s.model, s.schedule.split, s.schedule.free, written.poses[i], before, all_segments);
+      per_frame.push_back({{"frame", frames[i]}, {"score_before", before}, {"score", split.score},
+                           {"turns_kept", split.turns_kept}});
+      if (split.turns_kept == 0) continue;
+      written.poses[i] = split.pose;
+      written.scores[i] = split.score;
+      if (s.output.sensitivity)
+        written.sensitivity[i] = DofSensitivity(objective, split.pose, split.score, all_segments, 0,
+                                                s.schedule.FreeDofs(), SensitivityOptions{});
+    }
+    if (!stop_requested()) {
+      json["split"] = {{"frames", per_frame}};
+      write_rows(written);
+    } else {
+      summary.interrupted = true;
+    }
+  }
   if (engine.context) summary.validation_messages = engine.context->TakeValidationMessages();
   summary.wall_s = SecondsSince(start_time);
   return summary;

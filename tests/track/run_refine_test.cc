@@ -11,7 +11,9 @@
 #include "core/error.h"
 #include "io/result_csv.h"
 #include "session_fixture.h"
+#include "track/moves.h"
 #include "track/run.h"
+#include "track/split.h"
 
 namespace ellitrack::track {
 namespace {
@@ -131,6 +133,72 @@ TEST_CASE("refine: every frame searched again, kept only when it scores better, 
   none.dir = dir.File("nothing_here");
   CHECK_THROWS_WITH(RunRefine(s, none), Catch::Matchers::Contains("nothing_here/pose.csv") &&
                                             Catch::Matchers::Contains("track the session first"));
+}
+
+TEST_CASE("refine ends with the long-axis split: same images' score, the hinges' angles back near 0") {
+  test_support::TempDir dir;
+  // All 57 DoF free (the split's turns too), one short full-resolution round.
+  const std::string path = testing::WriteSessionFixture(
+      dir.path(), {.frames = 2,
+                   .extra = "[track]\nmax_evaluations = 100\n[[track.round]]\nlevel = 0\nmethod = \"single\"\n"
+                            "step_scale = 0.25\nwhole_body = true\n",
+                   .output = "montage = false\n",
+                   .reduced_schedule = false});
+  const Session on = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
+  Session off = on;
+  off.schedule.split.turns.clear();
+  REQUIRE(on.schedule.split.turns.size() == 8);
+  RunOptions track;
+  track.out_dir = dir.File("t");
+  REQUIRE(RunTrack(on, track).frames == 2);
+  // The tracked poses with the limbs' angles split otherwise: the same
+  // picture (the model's limbs are round), a high SplitCost.
+  const io::PoseTable tracked = io::ReadPoseCsv(dir.File("t/pose.csv"));
+  const AimedMoves aimed(on.model);
+  const double turns[] = {25, -8, 20, 8, -22, 7, -18, -6};
+  for (const char* d : {"on", "off"}) {
+    fs::create_directories(dir.File(d));
+    io::PoseCsvWriter w(dir.File(std::string(d) + "/pose.csv"), tracked.dof_names);
+    for (const io::PoseRow& row : tracked.rows) {
+      body::Pose p{row.dof};
+      for (std::size_t i = 0; i < on.schedule.split.turns.size(); ++i)
+        if (const auto moved = aimed.Move(p, on.schedule.split.turns[i], turns[i])) p = *moved;
+      w.Write(row.frame, row.time, p.dof, row.score);
+    }
+  }
+  RefineRunOptions ro;
+  ro.passes = 1;
+  ro.smoothness = {0.0};
+  ro.sweeps = 0;
+  ro.dir = dir.File("on");
+  const RefineSummary rs = RunRefine(on, ro);
+  CHECK(rs.validation_messages.empty());
+  ro.dir = dir.File("off");
+  RunRefine(off, ro);
+  const io::PoseTable split = io::ReadPoseCsv(dir.File("on/refined/pose.csv"));
+  const io::PoseTable plain = io::ReadPoseCsv(dir.File("off/refined/pose.csv"));
+  REQUIRE(split.rows.size() == 2);
+  REQUIRE(plain.rows.size() == 2);
+  const nlohmann::json sj = nlohmann::json::parse(ReadFile(dir.File("on/refined/summary.json")));
+  REQUIRE(sj["split"]["frames"].size() == 2);
+  CHECK_FALSE(nlohmann::json::parse(ReadFile(dir.File("off/refined/summary.json"))).contains("split"));
+  for (std::size_t f = 0; f < 2; ++f) {
+    INFO("frame " << f);
+    const body::Pose a{split.rows[f].dof}, b{plain.rows[f].dof};
+    CHECK(SplitCost(on.schedule.split, b) > 100.0);
+    CHECK(SplitCost(on.schedule.split, a) < 0.05 * SplitCost(on.schedule.split, b));
+    const int kept = sj["split"]["frames"][f]["turns_kept"].get<int>();
+    CHECK(kept >= 1);
+    CHECK(sj["split"]["frames"][f]["score_before"].get<double>() == Approx(plain.rows[f].score));
+    CHECK(split.rows[f].score <= plain.rows[f].score + kept * on.schedule.split.tolerance);
+  }
+  // joints.csv holds the split poses' joint centres: the same points (the turns move none).
+  const io::JointsTable ja = io::ReadJointsCsv(dir.File("on/refined/joints.csv"));
+  const io::JointsTable jb = io::ReadJointsCsv(dir.File("off/refined/joints.csv"));
+  REQUIRE(ja.rows.size() == 2);
+  for (std::size_t f = 0; f < 2; ++f)
+    for (std::size_t j = 0; j < ja.rows[f].centres.size(); ++j)
+      CHECK(glm::length(ja.rows[f].centres[j] - jb.rows[f].centres[j]) < 2e-3);
 }
 
 TEST_CASE("refine with several smoothness values: per frame the lowest image score of the refinements") {
