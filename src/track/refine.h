@@ -22,6 +22,7 @@
 #include "track/frame_tracker.h"
 #include "track/prediction.h"
 #include "track/schedule.h"
+#include "track/split.h"
 
 namespace ellitrack::track {
 
@@ -53,6 +54,9 @@ struct RefineOptions {
   // a backward sweep enters the same stretch from the other side
   // (docs/track.md, session 9). 0: none.
   int sweeps = 1;
+  // Applied to the written rows after the last pass (track/split.h);
+  // default (session): DefaultSplit; no turns: none.
+  LongAxisSplit split;
 };
 
 // Start of each frame in one pass: frames with both neighbours in the

@@ -168,6 +168,16 @@ const JournalEntry& ExpectedEntry(const RefineJournal& journal, const std::strin
   return e;
 }
 
+// [refine.split] by DoF name (summary.json settings).
+nlohmann::json SplitJson(const Session& s) {
+  const std::vector<std::string> names = body::DofNames(s.model);
+  nlohmann::json turns = nlohmann::json::array(), zero = nlohmann::json::object();
+  for (int d : s.refine.split.turns) turns.push_back(names.at(static_cast<std::size_t>(d)));
+  for (const auto& [d, w] : s.refine.split.zero) zero[names.at(static_cast<std::size_t>(d))] = w;
+  return {{"turns", turns}, {"zero", zero}, {"tolerance", s.refine.split.tolerance},
+          {"range_deg", s.refine.split.range_deg}};
+}
+
 }  // namespace
 
 RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
@@ -226,6 +236,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
                            {"first_round", s.refine.first_round},
                            {"smoothness", variants},
                            {"sweeps", sweeps},
+                           {"split", SplitJson(s)},
                            {"schedule", s.schedule_text}}},
                          {"device", summary.device},
                          {"passes", nlohmann::json::array()}};
@@ -412,7 +423,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   // end: the searches never see it (split poses fed to the next frame's
   // extrapolation sent an arm to the other side of its angle sequence,
   // docs/track.md session 12). Not journaled: a resumed run does it again.
-  if (!summary.interrupted && !written.poses.empty() && !s.schedule.split.turns.empty()) {
+  if (!summary.interrupted && !written.poses.empty() && !s.refine.split.turns.empty()) {
     ScoreOptions images_only = s.score;
     images_only.prior.reset();
     const std::uint64_t all_segments = s.schedule.RenderedSegments(s.schedule.rounds.size(), 0);
@@ -424,7 +435,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
       const body::Pose one[] = {written.poses[i]};
       const double before = objective.Evaluate(one, all_segments, 0)[0];
       const SplitResult split =
-          SplitLongAxis(objective, s.model, s.schedule.split, s.schedule.free, written.poses[i], before, all_segments);
+          SplitLongAxis(objective, s.model, s.refine.split, s.schedule.free, written.poses[i], before, all_segments);
       per_frame.push_back({{"frame", frames[i]}, {"score_before", before}, {"score", split.score},
                            {"turns_kept", split.turns_kept}});
       if (split.turns_kept == 0) continue;

@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "track/split.h"
 #include "track/toml_fields.h"
 
 namespace ellitrack::track {
@@ -37,36 +36,6 @@ std::vector<int> ResolveList(const body::BodyModel& model, const Fields& f, cons
     out.insert(out.end(), d.begin(), d.end());
   }
   return out;
-}
-
-LongAxisSplit ParseSplit(const Fields& f, const body::BodyModel& model, const LongAxisSplit& fallback) {
-  f.CheckKeys({"turns", "zero", "tolerance", "range_deg"});
-  LongAxisSplit split = fallback;
-  if (const auto turns = f.Strings("turns")) {
-    split.turns.clear();
-    for (std::size_t i = 0; i < turns->size(); ++i) {
-      const int d = body::FindDof(model, (*turns)[i]);
-      if (d < body::kRootDofCount) f.Fail("turns[" + std::to_string(i) + "]", "not a joint angle of the model: '" + (*turns)[i] + "'");
-      split.turns.push_back(d);
-    }
-  }
-  if (f.table().contains("zero")) {
-    const toml::table* zero = f.table().get("zero")->as_table();
-    if (!zero) f.Fail("zero", "must be a table of DoF name = weight, e.g. { l_elbow_abduction = 1.0 }");
-    split.zero.clear();
-    const Fields z(*zero, f.file(), f.Key("zero"));
-    for (const auto& [key, value] : *zero) {
-      const std::string name(key.str());
-      const int d = body::FindDof(model, name);
-      if (d < body::kRootDofCount) z.Fail(name, "not a joint angle of the model");
-      const double w = z.Positive(name, 1.0);
-      split.zero.push_back({d, w});
-    }
-  }
-  split.tolerance = f.NonNegative("tolerance", split.tolerance);
-  split.range_deg = f.Positive("range_deg", split.range_deg);
-  if (split.range_deg > 180) f.Fail("range_deg", "must be <= 180");
-  return split;
 }
 
 Round ParseRound(const Fields& f, const Round& fallback) {
@@ -199,14 +168,13 @@ Schedule DefaultSchedule(const body::BodyModel& model) {
   }
   sched.rounds = {Round{2, 1.0, Method::kPattern, 0.25, 0.5, false}, Round{1, 0.5, Method::kPattern, 0.25, 0.5, false},
                   Round{0, 0.25, Method::kSingle, 0.25, 0.5, false}};
-  sched.split = DefaultSplit(model);
   return sched;
 }
 
 Schedule ParseSchedule(const toml::table& table, const body::BodyModel& model, const std::string& file,
                        const std::string& prefix) {
   const Fields top(table, file, prefix);
-  top.CheckKeys({"fixed", "max_evaluations", "branch_check", "split", "round", "stage"});
+  top.CheckKeys({"fixed", "max_evaluations", "branch_check", "round", "stage"});
   Schedule sched = DefaultSchedule(model);
   if (const auto fixed = top.Strings("fixed"))
     for (int d : ResolveList(model, top, "fixed", *fixed)) sched.free[static_cast<std::size_t>(d)] = false;
@@ -215,10 +183,6 @@ Schedule ParseSchedule(const toml::table& table, const body::BodyModel& model, c
     sched.max_evaluations = static_cast<long>(*me);
   }
   sched.branch_check = top.Bool("branch_check").value_or(sched.branch_check);
-  if (table.contains("split")) {
-    if (!table.get("split")->is_table()) top.Fail("split", "must be a table ([track.split])");
-    sched.split = ParseSplit(Fields(*table.get("split")->as_table(), file, top.Key("split")), model, sched.split);
-  }
   if (const toml::array* rounds = top.Tables("round")) {
     sched.rounds.clear();
     const Round fallback = DefaultSchedule(model).rounds.front();
@@ -262,14 +226,6 @@ std::string FormatSchedule(const Schedule& schedule, const body::BodyModel& mode
   out.insert("fixed", fixed);
   out.insert("max_evaluations", static_cast<std::int64_t>(schedule.max_evaluations));
   out.insert("branch_check", schedule.branch_check);
-  toml::array turns;
-  for (int d : schedule.split.turns) turns.push_back(dof_names.at(static_cast<std::size_t>(d)));
-  toml::table zero;
-  for (const auto& [d, w] : schedule.split.zero) zero.insert(dof_names.at(static_cast<std::size_t>(d)), w);
-  out.insert("split", toml::table{{"turns", turns},
-                                  {"zero", zero},
-                                  {"tolerance", schedule.split.tolerance},
-                                  {"range_deg", schedule.split.range_deg}});
   toml::array rounds;
   for (const Round& r : schedule.rounds) {
     rounds.push_back(toml::table{{"level", r.level},

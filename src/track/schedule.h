@@ -20,11 +20,6 @@
 //                                            # a joint name means its 3 DoF
 //   max_evaluations = 20000                  # per stage per round
 //   branch_check = true   # after the rounds, each limb tried on the other side of its angle sequence (below)
-//   [split]               # after the rounds: the long-axis split (track/split.h)
-//   turns = ["l_shoulder_rotation"]      # DoF turned ([] = off)
-//   zero = { l_elbow_abduction = 1.0 }   # DoF pulled towards 0 along the turns, weight per deg^2
-//   tolerance = 1.0       # largest rise of the frame score kept (full-resolution score units)
-//   range_deg = 90.0      # largest turn tried
 //   [[round]]
 //   level = 2             # pyramid level 0 (full), 1 (1/2), 2 (1/4)
 //   step_scale = 1.0      # multiplies every stage's steps
@@ -58,7 +53,6 @@
 
 #include <cstdint>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include <toml++/toml.h>
@@ -120,17 +114,6 @@ struct Round {
   bool Runs(const std::string& stage_name) const;
 };
 
-// The long-axis split after the rounds (track/split.h): each turn DoF (a
-// limb segment's rotation about its long axis, the joints below re-solved
-// so they keep their place) set to where the weighted squares of the zero
-// DoF are least, where the images allow.
-struct LongAxisSplit {
-  std::vector<int> turns;                     // DoF indices, in order
-  std::vector<std::pair<int, double>> zero;   // DoF index, weight (> 0) per deg^2
-  double tolerance = 1.0;                     // largest rise of the frame score kept (full-resolution score units, >= 0)
-  double range_deg = 90.0;                    // largest turn tried, degrees (> 0)
-};
-
 struct Schedule {
   std::vector<Stage> stages;
   std::vector<Round> rounds;
@@ -145,8 +128,6 @@ struct Schedule {
   // own axis and in the forearm, so a search that settled on the wrong one
   // does not cross over by itself.
   bool branch_check = false;
-  // Default: DefaultSplit (split.h); no turns = off.
-  LongAxisSplit split;
 
   // Bitmask (bit = segment id) of the segments stage `k` renders in round
   // `round` (see Round::whole_body); round >= rounds.size(): all of them.

@@ -86,9 +86,44 @@ void ParsePrediction(const Fields& f, Session& s) {
   s.prediction.max_change_deg = f.NonNegative("max_change_deg", s.prediction.max_change_deg);
 }
 
+LongAxisSplit ParseSplit(const Fields& f, const body::BodyModel& model, const LongAxisSplit& fallback) {
+  f.CheckKeys({"turns", "zero", "tolerance", "range_deg"});
+  LongAxisSplit split = fallback;
+  if (const auto turns = f.Strings("turns")) {
+    split.turns.clear();
+    for (std::size_t i = 0; i < turns->size(); ++i) {
+      const int d = body::FindDof(model, (*turns)[i]);
+      if (d < body::kRootDofCount) f.Fail("turns[" + std::to_string(i) + "]", "not a joint angle of the model: '" + (*turns)[i] + "'");
+      split.turns.push_back(d);
+    }
+  }
+  if (f.table().contains("zero")) {
+    const toml::table* zero = f.table().get("zero")->as_table();
+    if (!zero) f.Fail("zero", "must be a table of DoF name = weight, e.g. { l_elbow_abduction = 1.0 }");
+    split.zero.clear();
+    const Fields z(*zero, f.file(), f.Key("zero"));
+    for (const auto& [key, value] : *zero) {
+      const std::string name(key.str());
+      const int d = body::FindDof(model, name);
+      if (d < body::kRootDofCount) z.Fail(name, "not a joint angle of the model");
+      const double w = z.Positive(name, 1.0);
+      split.zero.push_back({d, w});
+    }
+  }
+  split.tolerance = f.NonNegative("tolerance", split.tolerance);
+  split.range_deg = f.Positive("range_deg", split.range_deg);
+  if (split.range_deg > 180) f.Fail("range_deg", "must be <= 180");
+  return split;
+}
+
 // After the schedule: first_round must be one of its rounds.
 void ParseRefine(const Fields& f, Session& s) {
-  f.CheckKeys({"passes", "first_round", "smoothness", "sweeps"});
+  f.CheckKeys({"passes", "first_round", "smoothness", "sweeps", "split"});
+  s.refine.split = DefaultSplit(s.model);
+  if (f.table().contains("split")) {
+    if (!f.table().get("split")->is_table()) f.Fail("split", "must be a table ([refine.split])");
+    s.refine.split = ParseSplit(Fields(*f.table().get("split")->as_table(), f.file(), f.Key("split")), s.model, s.refine.split);
+  }
   if (const auto sweeps = f.Integer("sweeps")) {
     if (*sweeps < 0) f.Fail("sweeps", "must be >= 0");
     s.refine.sweeps = *sweeps;

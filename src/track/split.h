@@ -19,20 +19,31 @@
 // alone, then checks the images: the turn (or half, or a quarter of it) is
 // kept only when the frame score rises by no more than `tolerance`, so a
 // segment the images do see turned (not round, or the next joint out of its
-// limits) stays where the search put it. Poses: metres / degrees
+// limits) stays where the search put it. `ellitrack refine` ends with it
+// (run.h RunRefine), once, on the poses it writes: the searches never see
+// it (fed to the next frame's extrapolation, the split angles sent an arm
+// to the other side of its angle sequence). Poses: metres / degrees
 // (body/model.h layout).
 #pragma once
 
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "body/model.h"
 #include "track/moves.h"
 #include "track/optimiser.h"
-#include "track/schedule.h"
 
 namespace ellitrack::track {
+
+// What the split turns and towards what ([refine.split] in the session).
+struct LongAxisSplit {
+  std::vector<int> turns;                    // DoF indices, in order: each a segment's rotation about its long axis
+  std::vector<std::pair<int, double>> zero;  // DoF index, weight (> 0) per deg^2: pulled towards 0 along the turns
+  double tolerance = 1.0;                    // largest rise of the frame score kept per turn (full-resolution score units, >= 0)
+  double range_deg = 90.0;                   // largest turn tried, degrees (0 < . <= 180)
+};
 
 // Sum over split.zero of weight * angle^2 (degrees squared).
 double SplitCost(const LongAxisSplit& split, const body::Pose& pose);
@@ -59,7 +70,7 @@ SplitResult SplitLongAxis(Objective& objective, const body::BodyModel& model, co
                           const std::vector<bool>& free, const body::Pose& pose, double score,
                           std::uint64_t segments);
 
-// The default for the standard 18-segment model (DefaultSchedule): the
+// The default for the standard 18-segment model (DefaultSchedule's): the
 // rotations of the upper arms, forearms, thighs and shanks turned; zero:
 // elbow and knee abduction and the wrist and ankle rotation (weight 1), the
 // knee rotation (0.01: a flexed knee's rotation is real, so it yields to the

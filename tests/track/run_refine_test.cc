@@ -146,8 +146,8 @@ TEST_CASE("refine ends with the long-axis split: same images' score, the hinges'
                    .reduced_schedule = false});
   const Session on = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
   Session off = on;
-  off.schedule.split.turns.clear();
-  REQUIRE(on.schedule.split.turns.size() == 8);
+  off.refine.split.turns.clear();
+  REQUIRE(on.refine.split.turns.size() == 8);
   RunOptions track;
   track.out_dir = dir.File("t");
   REQUIRE(RunTrack(on, track).frames == 2);
@@ -161,8 +161,8 @@ TEST_CASE("refine ends with the long-axis split: same images' score, the hinges'
     io::PoseCsvWriter w(dir.File(std::string(d) + "/pose.csv"), tracked.dof_names);
     for (const io::PoseRow& row : tracked.rows) {
       body::Pose p{row.dof};
-      for (std::size_t i = 0; i < on.schedule.split.turns.size(); ++i)
-        if (const auto moved = aimed.Move(p, on.schedule.split.turns[i], turns[i])) p = *moved;
+      for (std::size_t i = 0; i < on.refine.split.turns.size(); ++i)
+        if (const auto moved = aimed.Move(p, on.refine.split.turns[i], turns[i])) p = *moved;
       w.Write(row.frame, row.time, p.dof, row.score);
     }
   }
@@ -182,15 +182,17 @@ TEST_CASE("refine ends with the long-axis split: same images' score, the hinges'
   const nlohmann::json sj = nlohmann::json::parse(ReadFile(dir.File("on/refined/summary.json")));
   REQUIRE(sj["split"]["frames"].size() == 2);
   CHECK_FALSE(nlohmann::json::parse(ReadFile(dir.File("off/refined/summary.json"))).contains("split"));
+  CHECK(sj["settings"]["split"]["turns"][0].get<std::string>() == "l_shoulder_rotation");
+  CHECK(sj["settings"]["split"]["zero"]["l_knee_rotation"].get<double>() == 0.01);
   for (std::size_t f = 0; f < 2; ++f) {
     INFO("frame " << f);
     const body::Pose a{split.rows[f].dof}, b{plain.rows[f].dof};
-    CHECK(SplitCost(on.schedule.split, b) > 100.0);
-    CHECK(SplitCost(on.schedule.split, a) < 0.05 * SplitCost(on.schedule.split, b));
+    CHECK(SplitCost(on.refine.split, b) > 100.0);
+    CHECK(SplitCost(on.refine.split, a) < 0.05 * SplitCost(on.refine.split, b));
     const int kept = sj["split"]["frames"][f]["turns_kept"].get<int>();
     CHECK(kept >= 1);
     CHECK(sj["split"]["frames"][f]["score_before"].get<double>() == Approx(plain.rows[f].score));
-    CHECK(split.rows[f].score <= plain.rows[f].score + kept * on.schedule.split.tolerance);
+    CHECK(split.rows[f].score <= plain.rows[f].score + kept * on.refine.split.tolerance);
   }
   // joints.csv holds the split poses' joint centres: the same points (the turns move none).
   const io::JointsTable ja = io::ReadJointsCsv(dir.File("on/refined/joints.csv"));

@@ -182,39 +182,6 @@ TEST_CASE("schedule errors name the file and the key") {
   CHECK_THAT(error("round = 3\n"), Catch::Contains("round: expected a non-empty array of tables"));
   CHECK_THAT(error("[[stage]]\ndofs = \"root\"\n"), Catch::Contains("stage[0].dofs: expected an array of strings"));
   CHECK_THAT(error("max_evaluations = [\n"), Catch::Contains("s.toml:"));
-  CHECK_THAT(error("split = 3\n"), Catch::Contains("s.toml: split: must be a table"));
-  CHECK_THAT(error("[split]\nturns = [\"l_elbow_twist\"]\n"),
-             Catch::Contains("split.turns[0]: not a joint angle of the model: 'l_elbow_twist'"));
-  CHECK_THAT(error("[split]\nturns = [\"root_twist\"]\n"), Catch::Contains("split.turns[0]"));
-  CHECK_THAT(error("[split]\nzero = [\"l_elbow_abduction\"]\n"), Catch::Contains("split.zero: must be a table"));
-  CHECK_THAT(error("[split]\nzero = { l_elbow_abduction = 0 }\n"),
-             Catch::Contains("split.zero.l_elbow_abduction: must be > 0"));
-  CHECK_THAT(error("[split]\nzero = { nose = 1 }\n"), Catch::Contains("split.zero.nose: not a joint angle"));
-  CHECK_THAT(error("[split]\ntolerance = -1\n"), Catch::Contains("split.tolerance: must be >= 0"));
-  CHECK_THAT(error("[split]\nrange_deg = 200\n"), Catch::Contains("split.range_deg: must be <= 180"));
-  CHECK_THAT(error("[split]\nrange = 20\n"), Catch::Contains("split.range: unknown key"));
-}
-
-TEST_CASE("the long-axis split: the standard model's default, and what [split] changes") {
-  const body::BodyModel& model = AdultModel();
-  const Schedule d = DefaultSchedule(model);
-  std::vector<std::string> turns;
-  for (int t : d.split.turns) turns.push_back(body::DofNames(model)[static_cast<std::size_t>(t)]);
-  CHECK(turns == std::vector<std::string>{"l_shoulder_rotation", "l_elbow_rotation", "l_hip_rotation", "l_knee_rotation",
-                                          "r_shoulder_rotation", "r_elbow_rotation", "r_hip_rotation", "r_knee_rotation"});
-  REQUIRE(d.split.zero.size() == 10);
-  CHECK(d.split.zero[0] == std::pair<int, double>{body::FindDof(model, "l_elbow_abduction"), 1.0});
-  CHECK(d.split.zero[3] == std::pair<int, double>{body::FindDof(model, "l_knee_rotation"), 0.01});
-  const Schedule off = ParseScheduleText("[split]\nturns = []\n", model, "s.toml");
-  CHECK(off.split.turns.empty());
-  CHECK(off.split.zero.size() == 10);  // unchanged: only the keys given replace the default
-  const Schedule own = ParseScheduleText(
-      "[split]\nturns = [\"r_hip_rotation\"]\nzero = { r_knee_rotation = 2.5 }\ntolerance = 0\nrange_deg = 45\n", model,
-      "s.toml");
-  CHECK(own.split.turns == std::vector<int>{body::FindDof(model, "r_hip_rotation")});
-  CHECK(own.split.zero == std::vector<std::pair<int, double>>{{body::FindDof(model, "r_knee_rotation"), 2.5}});
-  CHECK(own.split.tolerance == 0.0);
-  CHECK(own.split.range_deg == 45.0);
 }
 
 TEST_CASE("FormatSchedule writes what ParseScheduleText reads back") {
@@ -227,24 +194,12 @@ TEST_CASE("FormatSchedule writes what ParseScheduleText reads back") {
   s.branch_check = true;        // not the defaults, so that the round trip shows
   s.stages[2].scan_rotation = true;
   s.stages[3].aimed = !s.stages[3].aimed;
-  s.split.turns.pop_back();
-  s.split.zero.back().second = 3.0;
-  s.split.tolerance = 2.5;
-  s.split.range_deg = 60.0;
   const std::string text = FormatSchedule(s, model);
   INFO(text);
   const Schedule back = ParseScheduleText(text, model, "formatted");
   CHECK(back.free == s.free);
   CHECK(back.max_evaluations == s.max_evaluations);
   CHECK(back.branch_check);
-  CHECK(back.split.turns == s.split.turns);
-  auto sorted = [](std::vector<std::pair<int, double>> z) {
-    std::sort(z.begin(), z.end());
-    return z;
-  };
-  CHECK(sorted(back.split.zero) == sorted(s.split.zero));  // a TOML table: written by name
-  CHECK(back.split.tolerance == 2.5);
-  CHECK(back.split.range_deg == 60.0);
   REQUIRE(back.rounds.size() == s.rounds.size());
   for (std::size_t r = 0; r < s.rounds.size(); ++r) {
     CHECK(back.rounds[r].level == s.rounds[r].level);

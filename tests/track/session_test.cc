@@ -70,6 +70,28 @@ TEST_CASE("a minimal session gets every default, paths relative to the session f
   CHECK(s.schedule_text == FormatSchedule(DefaultSchedule(s.model), s.model));
 }
 
+TEST_CASE("refine.split: the standard model's default, and what [refine.split] changes") {
+  const Session d = Parse(kMinimal);
+  std::vector<std::string> turns;
+  for (int t : d.refine.split.turns) turns.push_back(body::DofNames(d.model)[static_cast<std::size_t>(t)]);
+  CHECK(turns == std::vector<std::string>{"l_shoulder_rotation", "l_elbow_rotation", "l_hip_rotation", "l_knee_rotation",
+                                          "r_shoulder_rotation", "r_elbow_rotation", "r_hip_rotation", "r_knee_rotation"});
+  REQUIRE(d.refine.split.zero.size() == 10);
+  CHECK(d.refine.split.zero[0] == std::pair<int, double>{body::FindDof(d.model, "l_elbow_abduction"), 1.0});
+  CHECK(d.refine.split.zero[3] == std::pair<int, double>{body::FindDof(d.model, "l_knee_rotation"), 0.01});
+  CHECK(d.refine.split.tolerance == 1.0);
+  const Session off = Parse(kMinimal + "[refine.split]\nturns = []\n");
+  CHECK(off.refine.split.turns.empty());
+  CHECK(off.refine.split.zero.size() == 10);  // only the keys given replace the default
+  const Session own = Parse(kMinimal +
+                            "[refine.split]\nturns = [\"r_hip_rotation\"]\nzero = { r_knee_rotation = 2.5 }\n"
+                            "tolerance = 0\nrange_deg = 45\n");
+  CHECK(own.refine.split.turns == std::vector<int>{body::FindDof(own.model, "r_hip_rotation")});
+  CHECK(own.refine.split.zero == std::vector<std::pair<int, double>>{{body::FindDof(own.model, "r_knee_rotation"), 2.5}});
+  CHECK(own.refine.split.tolerance == 0.0);
+  CHECK(own.refine.split.range_deg == 45.0);
+}
+
 TEST_CASE("every section of a full session is read") {
   const Session s = Parse(
       "calibration = \"c.txt\"\ncalibration_format = \"qca\"\nframes = \"2:10\"\nfps = 30\nfields = \"bottom\"\n"
@@ -136,6 +158,19 @@ TEST_CASE("session errors are one line naming the file and the key") {
   CHECK_THAT(ParseError(kMinimal + "[refine]\npass = 1\n"), Contains("refine.pass"));
   CHECK_THAT(ParseError(kMinimal + "[refine]\nsweeps = -1\n"), Contains("refine.sweeps: must be >= 0"));
   CHECK_THAT(ParseError(kMinimal + "[refine]\nsweeps = true\n"), Contains("refine.sweeps"));
+  CHECK_THAT(ParseError(kMinimal + "[refine]\nsplit = 3\n"), Contains("session.toml: refine.split: must be a table"));
+  CHECK_THAT(ParseError(kMinimal + "[refine.split]\nturns = [\"l_elbow_twist\"]\n"),
+             Contains("refine.split.turns[0]: not a joint angle of the model: 'l_elbow_twist'"));
+  CHECK_THAT(ParseError(kMinimal + "[refine.split]\nturns = [\"root_twist\"]\n"), Contains("refine.split.turns[0]"));
+  CHECK_THAT(ParseError(kMinimal + "[refine.split]\nzero = [\"l_elbow_abduction\"]\n"),
+             Contains("refine.split.zero: must be a table"));
+  CHECK_THAT(ParseError(kMinimal + "[refine.split]\nzero = { l_elbow_abduction = 0 }\n"),
+             Contains("refine.split.zero.l_elbow_abduction: must be > 0"));
+  CHECK_THAT(ParseError(kMinimal + "[refine.split]\nzero = { nose = 1 }\n"),
+             Contains("refine.split.zero.nose: not a joint angle"));
+  CHECK_THAT(ParseError(kMinimal + "[refine.split]\ntolerance = -1\n"), Contains("refine.split.tolerance: must be >= 0"));
+  CHECK_THAT(ParseError(kMinimal + "[refine.split]\nrange_deg = 200\n"), Contains("refine.split.range_deg: must be <= 180"));
+  CHECK_THAT(ParseError(kMinimal + "[refine.split]\nrange = 20\n"), Contains("refine.split.range: unknown key"));
   CHECK_THAT(ParseError(std::string("fps = \"fast\"\n") + kMinimal), Contains("session.toml: fps: expected a number"));
   CHECK_THAT(ParseError(std::string("fps = -1\n") + kMinimal), Contains("fps: must be > 0"));
   CHECK_THAT(ParseError(std::string("fields = \"left\"\n") + kMinimal), Contains("fields: must be \"top\" or \"bottom\""));
