@@ -86,6 +86,7 @@ void ParsePrediction(const Fields& f, Session& s) {
   s.prediction.max_change_deg = f.NonNegative("max_change_deg", s.prediction.max_change_deg);
 }
 
+// [refine.split] (docs/session.md) over `fallback`: each key given replaces its value.
 LongAxisSplit ParseSplit(const Fields& f, const body::BodyModel& model, const LongAxisSplit& fallback) {
   f.CheckKeys({"turns", "zero", "tolerance", "range_deg"});
   LongAxisSplit split = fallback;
@@ -93,7 +94,8 @@ LongAxisSplit ParseSplit(const Fields& f, const body::BodyModel& model, const Lo
     split.turns.clear();
     for (std::size_t i = 0; i < turns->size(); ++i) {
       const int d = body::FindDof(model, (*turns)[i]);
-      if (d < body::kRootDofCount) f.Fail("turns[" + std::to_string(i) + "]", "not a joint angle of the model: '" + (*turns)[i] + "'");
+      if (d < body::kRootDofCount)
+        f.Fail("turns[" + std::to_string(i) + "]", "not a joint angle of the model: '" + (*turns)[i] + "'");
       split.turns.push_back(d);
     }
   }
@@ -122,7 +124,8 @@ void ParseRefine(const Fields& f, Session& s) {
   s.refine.split = DefaultSplit(s.model);
   if (f.table().contains("split")) {
     if (!f.table().get("split")->is_table()) f.Fail("split", "must be a table ([refine.split])");
-    s.refine.split = ParseSplit(Fields(*f.table().get("split")->as_table(), f.file(), f.Key("split")), s.model, s.refine.split);
+    const Fields split(*f.table().get("split")->as_table(), f.file(), f.Key("split"));
+    s.refine.split = ParseSplit(split, s.model, s.refine.split);
   }
   if (const auto sweeps = f.Integer("sweeps")) {
     if (*sweeps < 0) f.Fail("sweeps", "must be >= 0");

@@ -41,7 +41,8 @@ namespace ellitrack::track {
 struct LongAxisSplit {
   std::vector<int> turns;                    // DoF indices, in order: each a segment's rotation about its long axis
   std::vector<std::pair<int, double>> zero;  // DoF index, weight (> 0) per deg^2: pulled towards 0 along the turns
-  double tolerance = 1.0;                    // largest rise of the frame score kept per turn (full-resolution score units, >= 0)
+  // Largest rise of the frame score kept per turn (full-resolution score units, >= 0).
+  double tolerance = 1.0;
   double range_deg = 90.0;                   // largest turn tried, degrees (0 < . <= 180)
 };
 
@@ -53,7 +54,8 @@ double SplitCost(const LongAxisSplit& split, const body::Pose& pose);
 // limits) with the lowest SplitCost, found on a 1-degree grid and refined to
 // 0.01 degree; nullopt when no turn lowers the cost by more than 1e-6 deg^2
 // or the move does not apply. Pure kinematics: no images.
-std::optional<double> BestSplitTurn(const AimedMoves& aimed, const LongAxisSplit& split, const body::Pose& pose, int dof);
+std::optional<double> BestSplitTurn(const AimedMoves& aimed, const LongAxisSplit& split, const body::Pose& pose,
+                                    int dof);
 
 struct SplitResult {
   body::Pose pose;       // within limits
