@@ -70,14 +70,27 @@ struct Result {
   eval::PoseComparison poses;
   eval::JointsComparison joints;
   eval::OrientationComparison orientations;  // the segments whose angles move
+  // The limbs' rotations about their own axes (refine.split's turns), which
+  // the images cannot tell from the joint below: what the split reports.
+  eval::PoseComparison long_axis;
   bool met = true;  // every moved variable within the goals
 };
 
+// Mean over the variables of their RMS errors (degrees); 0 for none.
+double MeanRms(const eval::PoseComparison& c) {
+  double sum = 0.0;
+  for (const eval::VariableError& v : c.variables) sum += v.rms_error;
+  return c.variables.empty() ? 0.0 : sum / static_cast<double>(c.variables.size());
+}
+
 Result Compare(const body::BodyModel& model, const std::string& dir, const std::string& synth_dir,
-               const std::vector<std::string>& moved, const io::PoseTable& truth) {
+               const std::vector<std::string>& moved, const std::vector<std::string>& long_axis,
+               const io::PoseTable& truth) {
   Result r;
   const io::PoseTable tracked = io::ReadPoseCsv(dir + "/pose.csv");
   r.poses = eval::ComparePoses(tracked, truth, moved, dir + "/pose.csv", synth_dir + "/truth.csv");
+  if (!long_axis.empty())
+    r.long_axis = eval::ComparePoses(tracked, truth, long_axis, dir + "/pose.csv", synth_dir + "/truth.csv");
   const std::vector<std::string> moving = eval::VaryingSegments(model, truth);
   if (!moving.empty())  // (an empty list would compare every segment)
     r.orientations = eval::CompareOrientations(model, tracked, truth, moving, dir + "/pose.csv", synth_dir + "/truth.csv");
@@ -154,11 +167,13 @@ void Run(const DemoArgs& a) {
   const io::PoseTable truth_table = io::ReadPoseCsv(truth);
   const std::vector<std::string> moved = eval::VaryingVariables(truth_table);
   if (moved.empty()) throw InputError(truth, "", "no variable changes over the frames (pick more than one frame)");
-  const Result forward = Compare(model, ro.out_dir, so.out_dir, moved, truth_table);
+  std::vector<std::string> long_axis;
+  for (int d : session.refine.split.turns) long_axis.push_back(body::DofNames(model).at(static_cast<std::size_t>(d)));
+  const Result forward = Compare(model, ro.out_dir, so.out_dir, moved, long_axis, truth_table);
   const std::string& refined_dir = refined.out_dir;
   const bool have_refined = refined.passes > 0 || !refined.sweep_improved.empty();
   const Result final_result =
-      have_refined ? Compare(model, refined_dir, so.out_dir, moved, truth_table) : forward;
+      have_refined ? Compare(model, refined_dir, so.out_dir, moved, long_axis, truth_table) : forward;
   const double track_s = run.frames > 0 ? run.wall_s / run.frames : 0.0;
   const double refine_s = refined.frames > 0 ? refined.wall_s / refined.frames : 0.0;
   nlohmann::json j;
@@ -168,6 +183,10 @@ void Run(const DemoArgs& a) {
   j["refine_passes"] = refinements > 0 ? refined.passes / static_cast<int>(refinements) : 0;  // per refinement
   j["refinements"] = refinements;
   j["forward"] = {{"poses", eval::ToJson(forward.poses)}, {"joints", eval::ToJson(forward.joints)}};
+  if (!long_axis.empty()) {
+    j["long_axis"] = eval::ToJson(final_result.long_axis);
+    j["forward"]["long_axis"] = eval::ToJson(forward.long_axis);
+  }
   j["seconds_per_frame"] = track_s;  // tracking alone, as before the refinement
   j["total_seconds_per_frame"] = track_s + refine_s;
   j["track_seconds_per_frame"] = track_s;
@@ -193,6 +212,14 @@ void Run(const DemoArgs& a) {
     std::printf("forward pass alone: all joints RMS %.1f mm, max %.1f mm (refined: %.1f, %.1f)\n",
                 forward.joints.rms_mm, forward.joints.max_mm, final_result.joints.rms_mm,
                 final_result.joints.max_mm);
+  if (!final_result.long_axis.variables.empty()) {
+    const eval::VariableError* worst = &final_result.long_axis.variables.front();
+    for (const eval::VariableError& v : final_result.long_axis.variables)
+      if (v.rms_error > worst->rms_error) worst = &v;
+    std::printf("limbs' rotations about their own axes (refine.split turns): mean RMS %.1f deg (forward pass %.1f), "
+                "worst %s %.1f deg RMS\n",
+                MeanRms(final_result.long_axis), MeanRms(forward.long_axis), worst->name.c_str(), worst->rms_error);
+  }
   std::printf("time: %.2f s per frame tracking + %.2f s refining (%d frames, %s)\n", track_s, refine_s, run.frames,
               run.device.c_str());
   std::printf("goals (RMS <= %g mm / %g deg, max <= %g mm / %g deg on every moved variable): %s\n", kGoalRmsMm,

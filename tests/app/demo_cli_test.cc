@@ -49,6 +49,10 @@ TEST_CASE("ellitrack demo renders, tracks and compares (reduced: 3 frames, 384x2
   CHECK(j["refinements"].get<int>() == 4);
   // The refined result is the reported one; the forward pass's is kept beside it.
   CHECK(j["forward"]["joints"]["rms_mm"].get<double>() > 0.0);
+  // The split's turns, compared for the refined result and the forward pass.
+  CHECK_THAT(out, Contains("rotations about their own axes"));
+  CHECK(j["long_axis"]["variables"].size() == 8);
+  CHECK(j["forward"]["long_axis"]["variables"].size() == 8);
   REQUIRE(j["poses"]["frames"].size() == 3);
   // Bounds at half size (about 10 mm per pixel at the subject), with the
   // mismatched capsule body, noise 2/255 and 0.5 px blur (measured after
