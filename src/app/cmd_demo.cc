@@ -155,9 +155,10 @@ void Run(const DemoArgs& a) {
       std::printf("%d sweep(s), every frame tracked again, the first from the last frame to the first%s", sweeps,
                   passes > 0 ? "; then " : "");
     if (passes > 0)
-      std::printf("%zu refinement(s) of %d passes, each frame searched again from its neighbours' mean", refinements,
-                  passes);
-    std::printf("; per frame the lowest image score) -> %s/refined\n", ro.out_dir.c_str());
+      std::printf("%zu refinement(s) of %d passes, each frame searched again from its neighbours' mean; per frame "
+                  "the lowest image score; the limbs' long-axis split; all %d time(s), each from the last one's rows",
+                  refinements, passes, session.refine.repeats);
+    std::printf(") -> %s/refined\n", ro.out_dir.c_str());
   }
   const track::RefineSummary refined = track::RunRefine(session, rr);
   for (const std::string& m : refined.validation_messages) PrintWarning("Vulkan validation: " + m);
@@ -180,8 +181,10 @@ void Run(const DemoArgs& a) {
   j["poses"] = eval::ToJson(final_result.poses);
   j["joints"] = eval::ToJson(final_result.joints);
   if (!final_result.orientations.segments.empty()) j["orientations"] = eval::ToJson(final_result.orientations);
-  j["refine_passes"] = refinements > 0 ? refined.passes / static_cast<int>(refinements) : 0;  // per refinement
+  const int runs = static_cast<int>(refinements) * session.refine.repeats;
+  j["refine_passes"] = runs > 0 ? refined.passes / runs : 0;  // per refinement and repeat
   j["refinements"] = refinements;
+  j["repeats"] = session.refine.repeats;
   j["forward"] = {{"poses", eval::ToJson(forward.poses)}, {"joints", eval::ToJson(forward.joints)}};
   if (!long_axis.empty()) {
     j["long_axis"] = eval::ToJson(final_result.long_axis);

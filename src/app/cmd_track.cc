@@ -5,7 +5,7 @@
 // is a terminal; --quiet silences it and the closing line. SIGINT / SIGTERM
 // stop after the current frame with the outputs closed (exit code 130).
 // `ellitrack refine SESSION.toml [--out DIR] [--passes N] [--smoothness A,B,..]
-//  [--sweeps N] [--device NAME] [--resume] [--quiet]`: the temporal refinement of a track's results into
+//  [--sweeps N] [--repeats N] [--device NAME] [--resume] [--quiet]`: the temporal refinement of a track's results into
 // DIR/refined/ (track/run.h RunRefine); after a stop, --resume continues
 // from the journal.
 #include <signal.h>
@@ -179,6 +179,10 @@ void AddRefineCommand(CLI::App& app) {
   cmd->add_option("--sweeps", args->run.sweeps,
                   "Tracking sweeps before the refinements, the first backward (default: the session's refine.sweeps)")
       ->check(CLI::Range(0, 100));
+  cmd->add_option("--repeats", args->run.repeats,
+                  "Times the refinements run, each from the last one's split rows (default: the session's "
+                  "refine.repeats)")
+      ->check(CLI::Range(1, 100));
   cmd->add_option("--device", args->run.device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
   cmd->add_flag("--resume", args->run.resume, "Continue an interrupted refinement (DIR/refined/journal.jsonl)");
   cmd->add_flag("--quiet", args->quiet, "No progress, no closing line");

@@ -54,9 +54,15 @@ struct RefineOptions {
   // a backward sweep enters the same stretch from the other side
   // (docs/track.md, session 9). 0: none.
   int sweeps = 1;
-  // Applied to the written rows after the last pass (track/split.h);
+  // Applied to the written rows after the refinements (track/split.h);
   // default (session): DefaultSplit; no turns: none.
   LongAxisSplit split;
+  // The refinements (all smoothness values, their pick, the split) run this
+  // many times (>= 1), each from the split rows the one before wrote: the
+  // neighbours' mean of split rows is a better start than that of rows whose
+  // angles split the same picture differently (docs/track.md, session 12;
+  // again from unsplit rows gained nothing).
+  int repeats = 2;
 };
 
 // Start of each frame in one pass: frames with both neighbours in the

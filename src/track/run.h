@@ -75,6 +75,7 @@ struct RefineRunOptions {
   int passes = -1;     // < 0: session.refine.passes (per refinement)
   std::vector<double> smoothness;  // empty: session.refine.smoothness (one refinement per value)
   int sweeps = -1;                 // < 0: session.refine.sweeps (tracking sweeps before the refinements)
+  int repeats = -1;                // < 1: session.refine.repeats (the refinements run again from their split rows)
   std::string device;  // as RunOptions::device
   std::function<void(const std::string&)> warn;         // may be empty
   std::function<void(const RefineProgress&)> progress;  // after every frame of every pass; may be empty

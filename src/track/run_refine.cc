@@ -202,6 +202,9 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   const std::vector<double>& times = source_rows.times;
   Estimates initial = source_rows.initial;  // each sweep replaces it with its kept estimates
   const int sweeps = options.sweeps >= 0 ? options.sweeps : s.refine.sweeps;
+  // The refinements (every smoothness value, the pick, the split) run
+  // `repeats` times, each from the rows the one before wrote (split).
+  const int repeats = passes <= 0 ? 1 : options.repeats >= 1 ? options.repeats : s.refine.repeats;
   const std::size_t rows = frames.size();
   RefineSummary summary;
   summary.out_dir = (fs::path(dir) / "refined").string();
@@ -217,6 +220,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   const std::string journal_path = (out / "journal.jsonl").string();
   nlohmann::json header = JournalHeader(s, in, source, rows, passes, variants, options.skip_unchanged);
   header["sweeps"] = sweeps;
+  header["repeats"] = repeats;
   const bool resume = options.resume && fs::exists(journal_path);
   if (options.resume && !resume) Warn(options.warn, {journal_path + ": no journal to resume; refining from the first pass"});
   if (!resume)
@@ -236,6 +240,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
                            {"first_round", s.refine.first_round},
                            {"smoothness", variants},
                            {"sweeps", sweeps},
+                           {"repeats", repeats},
                            {"split", SplitJson(s)},
                            {"schedule", s.schedule_text}}},
                          {"device", summary.device},
@@ -279,7 +284,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
     write_rows(written);
   };
 
-  const int total_passes = sweeps + passes * static_cast<int>(variants.size());  // progress: the sweeps first
+  const int total_passes = sweeps + repeats * passes * static_cast<int>(variants.size());  // progress: the sweeps first
   // One pass's bookkeeping: the estimates it leaves, its records, the rows it improved.
   struct PassState {
     Estimates next;
@@ -357,101 +362,109 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
     summary.sweep_improved.push_back(st.improved);
   }
 
-  for (std::size_t v = 0; v < variants.size() && !summary.interrupted; ++v) {
-    const double smoothness = variants[v];
-    Estimates cur = initial;
-    // The last pass's starts. A frame whose start is the same again (neither
-    // neighbour's estimate changed; for the first and last frame, its own) is
-    // not searched: the search is deterministic, so it would end where it
-    // ended last time, which its estimate already is or beats.
-    std::vector<body::Pose> previous_starts;
-    for (int pass = 1; pass <= passes; ++pass) {
-      if (stop_requested()) {
-        summary.interrupted = true;
-        break;
-      }
-      const int pass_number = static_cast<int>(v) * passes + pass;  // over all refinements, 1-based
-      const std::vector<body::Pose> starts = PassStarts(s.model, frames, cur.poses, s.prediction.space);
-      std::vector<bool> search(rows, true);
-      if (options.skip_unchanged)
-        for (std::size_t i = 0; i < previous_starts.size(); ++i) search[i] = starts[i].dof != previous_starts[i].dof;
-      PassState st{cur};
-      FramePrefetcher prefetch(in, frames.empty() ? 0 : frames.back() + 1);
-      for (std::size_t i = 0; i < rows; ++i) {
-        if (replay(static_cast<int>(v), pass, i, st)) continue;  // done before the interruption
-        // Skipped: the estimate and its sensitivity stay, as a search would leave them.
-        RefinedFrame r;
-        r.result.pose = cur.poses[i];
-        r.result.score = r.previous_score = cur.scores[i];
-        r.result.sensitivity = cur.sensitivity[i];
-        if (search[i]) {
-          std::size_t later = i + 1;  // the next frame searched: read ahead
-          while (later < rows && !search[later]) ++later;
-          engine.engine->SetImages(prefetch.Get(frames[i], later < rows ? frames[later] : -1));
-          TrackOptions frame_track = track;
-          if (smoothness > 0 && BetweenNeighbours(frames, i))  // pulled towards the neighbours' mean, its start
-            frame_track.score.prior = SmoothnessPrior(s.model, starts[i], smoothness);
-          r = RefineFrame(*engine.engine, s.model, schedule, starts[i], cur.poses[i], frame_track);
-        }
-        record(static_cast<int>(v), pass, i, search[i], r, st);
-        if (options.progress)
-          options.progress({sweeps + pass_number, total_passes, static_cast<int>(i) + 1, static_cast<int>(rows),
-                            SecondsSince(start_time)});
-        if (stop_requested() && i + 1 < rows) {  // a finished pass is still written
+  for (int repeat = 0; repeat < repeats && !summary.interrupted; ++repeat) {
+    if (repeat > 0) {  // from the split rows of the repeat before
+      initial = written;
+      finished.clear();
+    }
+    for (std::size_t k = 0; k < variants.size() && !summary.interrupted; ++k) {
+      const std::size_t v = static_cast<std::size_t>(repeat) * variants.size() + k;  // the journal's refinement index
+      const double smoothness = variants[k];
+      Estimates cur = initial;
+      // The last pass's starts. A frame whose start is the same again (neither
+      // neighbour's estimate changed; for the first and last frame, its own) is
+      // not searched: the search is deterministic, so it would end where it
+      // ended last time, which its estimate already is or beats.
+      std::vector<body::Pose> previous_starts;
+      for (int pass = 1; pass <= passes; ++pass) {
+        if (stop_requested()) {
           summary.interrupted = true;
           break;
         }
+        const int pass_number = static_cast<int>(v) * passes + pass;  // over all refinements, 1-based
+        const std::vector<body::Pose> starts = PassStarts(s.model, frames, cur.poses, s.prediction.space);
+        std::vector<bool> search(rows, true);
+        if (options.skip_unchanged)
+          for (std::size_t i = 0; i < previous_starts.size(); ++i) search[i] = starts[i].dof != previous_starts[i].dof;
+        PassState st{cur};
+        FramePrefetcher prefetch(in, frames.empty() ? 0 : frames.back() + 1);
+        for (std::size_t i = 0; i < rows; ++i) {
+          if (replay(static_cast<int>(v), pass, i, st)) continue;  // done before the interruption
+          // Skipped: the estimate and its sensitivity stay, as a search would leave them.
+          RefinedFrame r;
+          r.result.pose = cur.poses[i];
+          r.result.score = r.previous_score = cur.scores[i];
+          r.result.sensitivity = cur.sensitivity[i];
+          if (search[i]) {
+            std::size_t later = i + 1;  // the next frame searched: read ahead
+            while (later < rows && !search[later]) ++later;
+            engine.engine->SetImages(prefetch.Get(frames[i], later < rows ? frames[later] : -1));
+            TrackOptions frame_track = track;
+            if (smoothness > 0 && BetweenNeighbours(frames, i))  // pulled towards the neighbours' mean, its start
+              frame_track.score.prior = SmoothnessPrior(s.model, starts[i], smoothness);
+            r = RefineFrame(*engine.engine, s.model, schedule, starts[i], cur.poses[i], frame_track);
+          }
+          record(static_cast<int>(v), pass, i, search[i], r, st);
+          if (options.progress)
+            options.progress({sweeps + pass_number, total_passes, static_cast<int>(i) + 1, static_cast<int>(rows),
+                              SecondsSince(start_time)});
+          if (stop_requested() && i + 1 < rows) {  // a finished pass is still written
+            summary.interrupted = true;
+            break;
+          }
+        }
+        if (summary.interrupted) break;
+        previous_starts = starts;
+        cur = std::move(st.next);
+        json["passes"].push_back({{"pass", pass_number},
+                                  {"refinement", v},
+                                  {"smoothness", smoothness},
+                                  {"improved", st.improved},
+                                  {"frames", st.per_frame}});
+        write_files(cur);
+        summary.improved.push_back(st.improved);
+        ++summary.passes;
       }
-      if (summary.interrupted) break;
-      previous_starts = starts;
-      cur = std::move(st.next);
-      json["passes"].push_back({{"pass", pass_number},
-                                {"refinement", v},
-                                {"smoothness", smoothness},
-                                {"improved", st.improved},
-                                {"frames", st.per_frame}});
-      write_files(cur);
-      summary.improved.push_back(st.improved);
-      ++summary.passes;
+      if (!summary.interrupted && passes > 0) finished.push_back(std::move(cur));
     }
-    if (!summary.interrupted && passes > 0) finished.push_back(std::move(cur));
+    // The long-axis split of the rows written (track/split.h), after each
+    // repeat: the searches never see it inside a pass (split poses fed to the
+    // next frame's extrapolation sent an arm to the other side of its angle
+    // sequence), but the next repeat starts from it (docs/track.md session
+    // 12). Not journaled: a resumed run does it again (it is deterministic).
+    if (!summary.interrupted && !written.poses.empty() && !s.refine.split.turns.empty()) {
+      ScoreOptions images_only = s.score;
+      images_only.prior.reset();
+      const std::uint64_t all_segments = s.schedule.RenderedSegments(s.schedule.rounds.size(), 0);
+      nlohmann::json per_frame = nlohmann::json::array();
+      FramePrefetcher prefetch(in, frames.back() + 1);
+      for (std::size_t i = 0; i < rows && !stop_requested(); ++i) {
+        engine.engine->SetImages(prefetch.Get(frames[i], i + 1 < rows ? frames[i + 1] : -1));
+        EngineObjective objective(*engine.engine, s.model, images_only);
+        const body::Pose one[] = {written.poses[i]};
+        const double before = objective.Evaluate(one, all_segments, 0)[0];
+        const SplitResult split =
+            SplitLongAxis(objective, s.model, s.refine.split, s.schedule.free, written.poses[i], before, all_segments);
+        per_frame.push_back({{"frame", frames[i]}, {"score_before", before}, {"score", split.score},
+                             {"turns_kept", split.turns_kept}});
+        if (split.turns_kept == 0) continue;
+        written.poses[i] = split.pose;
+        written.scores[i] = split.score;
+        if (s.output.sensitivity)
+          written.sensitivity[i] = DofSensitivity(objective, split.pose, split.score, all_segments, 0,
+                                                  s.schedule.FreeDofs(), SensitivityOptions{});
+      }
+      if (!stop_requested()) {
+        json["split"].push_back({{"repeat", repeat}, {"frames", per_frame}});
+        write_rows(written);
+      } else {
+        summary.interrupted = true;
+      }
+    }
   }
   if (!summary.interrupted && replayed < journal.entries().size())
     throw InputError(journal_path, "line " + std::to_string(replayed + 2),
                      "entries beyond this refinement's passes: refine without --resume to start again");
-  // The long-axis split of the rows written (track/split.h), once at the
-  // end: the searches never see it (split poses fed to the next frame's
-  // extrapolation sent an arm to the other side of its angle sequence,
-  // docs/track.md session 12). Not journaled: a resumed run does it again.
-  if (!summary.interrupted && !written.poses.empty() && !s.refine.split.turns.empty()) {
-    ScoreOptions images_only = s.score;
-    images_only.prior.reset();
-    const std::uint64_t all_segments = s.schedule.RenderedSegments(s.schedule.rounds.size(), 0);
-    nlohmann::json per_frame = nlohmann::json::array();
-    FramePrefetcher prefetch(in, frames.back() + 1);
-    for (std::size_t i = 0; i < rows && !stop_requested(); ++i) {
-      engine.engine->SetImages(prefetch.Get(frames[i], i + 1 < rows ? frames[i + 1] : -1));
-      EngineObjective objective(*engine.engine, s.model, images_only);
-      const body::Pose one[] = {written.poses[i]};
-      const double before = objective.Evaluate(one, all_segments, 0)[0];
-      const SplitResult split =
-          SplitLongAxis(objective, s.model, s.refine.split, s.schedule.free, written.poses[i], before, all_segments);
-      per_frame.push_back({{"frame", frames[i]}, {"score_before", before}, {"score", split.score},
-                           {"turns_kept", split.turns_kept}});
-      if (split.turns_kept == 0) continue;
-      written.poses[i] = split.pose;
-      written.scores[i] = split.score;
-      if (s.output.sensitivity)
-        written.sensitivity[i] = DofSensitivity(objective, split.pose, split.score, all_segments, 0,
-                                                s.schedule.FreeDofs(), SensitivityOptions{});
-    }
-    if (!stop_requested()) {
-      json["split"] = {{"frames", per_frame}};
-      write_rows(written);
-    } else {
-      summary.interrupted = true;
-    }
-  }
   if (engine.context) summary.validation_messages = engine.context->TakeValidationMessages();
   summary.wall_s = SecondsSince(start_time);
   return summary;

@@ -120,7 +120,11 @@ LongAxisSplit ParseSplit(const Fields& f, const body::BodyModel& model, const Lo
 
 // After the schedule: first_round must be one of its rounds.
 void ParseRefine(const Fields& f, Session& s) {
-  f.CheckKeys({"passes", "first_round", "smoothness", "sweeps", "split"});
+  f.CheckKeys({"passes", "first_round", "smoothness", "sweeps", "split", "repeats"});
+  if (const auto repeats = f.Integer("repeats")) {
+    if (*repeats < 1) f.Fail("repeats", "must be >= 1");
+    s.refine.repeats = *repeats;
+  }
   s.refine.split = DefaultSplit(s.model);
   if (f.table().contains("split")) {
     if (!f.table().get("split")->is_table()) f.Fail("split", "must be a table ([refine.split])");

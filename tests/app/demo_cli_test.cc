@@ -47,6 +47,7 @@ TEST_CASE("ellitrack demo renders, tracks and compares (reduced: 3 frames, 384x2
   const nlohmann::json j = nlohmann::json::parse(Slurp(out_dir + "/comparison.json"));
   CHECK(j["refine_passes"].get<int>() == 2);
   CHECK(j["refinements"].get<int>() == 4);
+  CHECK(j["repeats"].get<int>() == 2);
   // The refined result is the reported one; the forward pass's is kept beside it.
   CHECK(j["forward"]["joints"]["rms_mm"].get<double>() > 0.0);
   // The split's turns, compared for the refined result and the forward pass.

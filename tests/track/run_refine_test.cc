@@ -135,7 +135,7 @@ TEST_CASE("refine: every frame searched again, kept only when it scores better, 
                                             Catch::Matchers::Contains("track the session first"));
 }
 
-TEST_CASE("refine ends with the long-axis split: same images' score, the hinges' angles back near 0") {
+TEST_CASE("refine repeats end with the long-axis split: same images' score, the hinges' angles back near 0") {
   test_support::TempDir dir;
   // All 57 DoF free (the split's turns too), one short full-resolution round.
   const std::string path = testing::WriteSessionFixture(
@@ -143,6 +143,7 @@ TEST_CASE("refine ends with the long-axis split: same images' score, the hinges'
                    .extra = "[track]\nmax_evaluations = 100\n[[track.round]]\nlevel = 0\nmethod = \"single\"\n"
                             "step_scale = 0.25\nwhole_body = true\n",
                    .output = "montage = false\n",
+                   .refine = "repeats = 2\n",
                    .reduced_schedule = false});
   const Session on = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
   Session off = on;
@@ -173,6 +174,7 @@ TEST_CASE("refine ends with the long-axis split: same images' score, the hinges'
   ro.dir = dir.File("on");
   const RefineSummary rs = RunRefine(on, ro);
   CHECK(rs.validation_messages.empty());
+  CHECK(rs.passes == 2);  // one pass of one refinement, twice
   ro.dir = dir.File("off");
   RunRefine(off, ro);
   const io::PoseTable split = io::ReadPoseCsv(dir.File("on/refined/pose.csv"));
@@ -180,7 +182,16 @@ TEST_CASE("refine ends with the long-axis split: same images' score, the hinges'
   REQUIRE(split.rows.size() == 2);
   REQUIRE(plain.rows.size() == 2);
   const nlohmann::json sj = nlohmann::json::parse(ReadFile(dir.File("on/refined/summary.json")));
-  REQUIRE(sj["split"]["frames"].size() == 2);
+  REQUIRE(sj["split"].size() == 2);  // after each repeat
+  REQUIRE(sj["split"][1]["frames"].size() == 2);
+  CHECK(sj["settings"]["repeats"].get<int>() == 2);
+  REQUIRE(sj["passes"].size() == 2);
+  CHECK(sj["passes"][1]["refinement"].get<int>() == 1);  // the journal's numbering goes on
+  // The second repeat starts from the first one's split rows: its previous
+  // estimates score what the first split left.
+  for (std::size_t f = 0; f < 2; ++f)
+    CHECK(sj["passes"][1]["frames"][f]["previous_score"].get<double>() ==
+          Approx(sj["split"][0]["frames"][f]["score"].get<double>()).epsilon(1e-9));
   CHECK_FALSE(nlohmann::json::parse(ReadFile(dir.File("off/refined/summary.json"))).contains("split"));
   CHECK(sj["settings"]["split"]["turns"][0].get<std::string>() == "l_shoulder_rotation");
   CHECK(sj["settings"]["split"]["zero"]["l_knee_rotation"].get<double>() == 0.01);
@@ -189,10 +200,11 @@ TEST_CASE("refine ends with the long-axis split: same images' score, the hinges'
     const body::Pose a{split.rows[f].dof}, b{plain.rows[f].dof};
     CHECK(SplitCost(on.refine.split, b) > 100.0);
     CHECK(SplitCost(on.refine.split, a) < 0.05 * SplitCost(on.refine.split, b));
-    const int kept = sj["split"]["frames"][f]["turns_kept"].get<int>();
+    const int kept = sj["split"][0]["frames"][f]["turns_kept"].get<int>();
     CHECK(kept >= 1);
-    CHECK(sj["split"]["frames"][f]["score_before"].get<double>() == Approx(plain.rows[f].score));
-    CHECK(split.rows[f].score <= plain.rows[f].score + kept * on.refine.split.tolerance);
+    // Scored against the off run's rows, which are the same searches unsplit
+    // (the second repeat searched from split rows: within a few units).
+    CHECK(split.rows[f].score <= plain.rows[f].score + 8 * 4 * on.refine.split.tolerance + 20.0);
   }
   // joints.csv holds the split poses' joint centres: the same points (the turns move none).
   const io::JointsTable ja = io::ReadJointsCsv(dir.File("on/refined/joints.csv"));
@@ -200,7 +212,21 @@ TEST_CASE("refine ends with the long-axis split: same images' score, the hinges'
   REQUIRE(ja.rows.size() == 2);
   for (std::size_t f = 0; f < 2; ++f)
     for (std::size_t j = 0; j < ja.rows[f].centres.size(); ++j)
-      CHECK(glm::length(ja.rows[f].centres[j] - jb.rows[f].centres[j]) < 2e-3);
+      CHECK(glm::length(ja.rows[f].centres[j] - jb.rows[f].centres[j]) < 5e-3);
+
+  // Stopped in the second repeat's pass and resumed: the same files (the
+  // split is not journaled; it is done again, the same).
+  fs::create_directories(dir.File("cut"));
+  fs::copy_file(dir.File("on/pose.csv"), dir.File("cut/pose.csv"));
+  ro.dir = dir.File("cut");
+  REQUIRE(RunStoppedAt(on, ro, 2, 1).interrupted);
+  RefineRunOptions again = ro;
+  again.resume = true;
+  const RefineSummary resumed = RunRefine(on, again);
+  CHECK_FALSE(resumed.interrupted);
+  CHECK(resumed.resumed == 3);
+  CHECK(ReadFile(dir.File("cut/refined/pose.csv")) == ReadFile(dir.File("on/refined/pose.csv")));
+  CHECK(ReadFile(dir.File("cut/refined/sensitivity.csv")) == ReadFile(dir.File("on/refined/sensitivity.csv")));
 }
 
 TEST_CASE("refine with several smoothness values: per frame the lowest image score of the refinements") {

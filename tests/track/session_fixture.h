@@ -66,6 +66,9 @@ struct FixtureOptions {
   std::string top;    // extra top-level keys
   std::string extra;  // extra tables, appended after the schedule
   std::string output;  // extra [output] keys
+  // [refine] keys: by default one repeat of the refinements (their pass
+  // counts are what the tests check; the repeats have their own test).
+  std::string refine = "repeats = 1\n";
   bool reduced_schedule = true;  // false: no [track] table (DefaultSchedule, all 57 DoF free)
 };
 
@@ -109,7 +112,7 @@ inline std::string WriteSessionFixture(const std::string& dir, const FixtureOpti
   WriteText(session, "calibration = \"Calib.toml\"\nmodel = \"" + std::string(ELLITRACK_DEFAULT_SOURCE_DIR) +
                          "/assets/models/adult.toml\"\n" + o.top + cameras_toml +
                          "[initial]\npose = \"start.csv\"\n[output]\nfolder = \"out\"\nmontage_scale = 1.0\n" + o.output +
-                         lights + (o.reduced_schedule ? ReducedScheduleToml(model) : "") + o.extra);
+                         "[refine]\n" + o.refine + lights + (o.reduced_schedule ? ReducedScheduleToml(model) : "") + o.extra);
   return session;
 }
 

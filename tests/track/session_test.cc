@@ -148,6 +148,8 @@ TEST_CASE("session errors are one line naming the file and the key") {
     CHECK(Parse(kMinimal + "[refine]\nsmoothness = [0, 0.03]\n").refine.smoothness == std::vector<double>{0.0, 0.03});
     CHECK(r.refine.first_round == 0);
     CHECK(Parse(kMinimal + "[refine]\nsweeps = 3\n").refine.sweeps == 3);
+    CHECK(Parse(kMinimal).refine.repeats == 2);
+    CHECK(Parse(kMinimal + "[refine]\nrepeats = 1\n").refine.repeats == 1);
     CHECK(Parse(kMinimal + "[[track.round]]\nlevel = 0\n").refine.first_round == 0);
   }
   CHECK_THAT(ParseError(kMinimal + "[refine]\npasses = -1\n"), Contains("refine.passes: must be >= 0"));
@@ -159,6 +161,8 @@ TEST_CASE("session errors are one line naming the file and the key") {
   CHECK_THAT(ParseError(kMinimal + "[refine]\nsweeps = -1\n"), Contains("refine.sweeps: must be >= 0"));
   CHECK_THAT(ParseError(kMinimal + "[refine]\nsweeps = true\n"), Contains("refine.sweeps"));
   CHECK_THAT(ParseError(kMinimal + "[refine]\nsplit = 3\n"), Contains("session.toml: refine.split: must be a table"));
+  CHECK_THAT(ParseError(kMinimal + "[refine]\nrepeats = 0\n"), Contains("session.toml: refine.repeats: must be >= 1"));
+  CHECK_THAT(ParseError(kMinimal + "[refine]\nrepeats = 1.5\n"), Contains("refine.repeats"));
   CHECK_THAT(ParseError(kMinimal + "[refine.split]\nturns = [\"l_elbow_twist\"]\n"),
              Contains("refine.split.turns[0]: not a joint angle of the model: 'l_elbow_twist'"));
   CHECK_THAT(ParseError(kMinimal + "[refine.split]\nturns = [\"root_twist\"]\n"), Contains("refine.split.turns[0]"));
