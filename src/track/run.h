@@ -111,10 +111,14 @@ struct RefineSummary {
 // results. Reads DIR/pose.csv (the DoF of the session's model; rows of
 // consecutive frames are neighbours, a gap starts a new run of frames),
 // removes an earlier run's refined files, runs the sweeps
-// (RefineOptions::sweeps) and then the refinements, and writes after every pass,
-// replacing them whole (write, then rename; summary.json last):
+// (RefineOptions::sweeps) and then the refinements, each repeat of them
+// (RefineOptions::repeats) ended by the long-axis split of the rows written
+// (RefineOptions::split, track/split.h) and the next started from those rows,
+// and writes after every pass and split, replacing them whole (write, then
+// rename; summary.json last):
 //   DIR/refined/pose.csv, joints.csv, sensitivity.csv (output.sensitivity)
-//   DIR/refined/summary.json  settings (source, passes, first_round, sweeps),
+//   DIR/refined/summary.json  settings (source, passes, first_round, sweeps,
+//                             repeats, split), split (per repeat, per frame),
 //                             device, per pass (a sweep: "pass": 0, "sweep": k
 //                             1-based, "direction": "backward" / "forward", its
 //                             frames in visiting order) and frame:

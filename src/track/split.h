@@ -19,9 +19,10 @@
 // alone, then checks the images: the turn (or half, or a quarter of it) is
 // kept only when the frame score rises by no more than `tolerance`, so a
 // segment the images do see turned (not round, or the next joint out of its
-// limits) stays where the search put it. `ellitrack refine` ends with it
-// (run.h RunRefine), once, on the poses it writes: the searches never see
-// it (fed to the next frame's extrapolation, the split angles sent an arm
+// limits) stays where the search put it. `ellitrack refine` ends each
+// repeat of its refinements with it (run.h RunRefine), on the rows it
+// writes, and the next repeat starts from them; no search sees it inside a
+// pass (fed to the next frame's extrapolation, the split angles sent an arm
 // to the other side of its angle sequence). Poses: metres / degrees
 // (body/model.h layout).
 #pragma once
