@@ -7,16 +7,12 @@
 #include <catch2/catch.hpp>
 
 #include "body/kinematics.h"
-#include "body/model_io.h"
+#include "synthetic_sequence.h"
 
 namespace ellitrack::track {
 namespace {
 
-const body::BodyModel& Adult() {
-  static const body::BodyModel model =
-      body::LoadModel(std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
-  return model;
-}
+const body::BodyModel& Adult() { return testing::AdultModel(); }
 
 int Dof(const std::string& name) { return body::FindDof(Adult(), name); }
 
