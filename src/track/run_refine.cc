@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -176,6 +177,37 @@ nlohmann::json SplitJson(const Session& s) {
   for (const auto& [d, w] : s.refine.split.zero) zero[names.at(static_cast<std::size_t>(d))] = w;
   return {{"turns", turns}, {"zero", zero}, {"tolerance", s.refine.split.tolerance},
           {"range_deg", s.refine.split.range_deg}};
+}
+
+// The long-axis split (track/split.h) of every row of `e`, in place, on the
+// images' score alone (and the row's sensitivity again where it moved, with
+// output.sensitivity); stops early when `stop` says so. Returns per row the
+// frame, its score before and after and the turns kept (summary.json).
+nlohmann::json SplitRows(engine::Engine& engine, const Session& s, SessionInputs& in, const std::vector<int>& frames,
+                         Estimates& e, const std::function<bool()>& stop) {
+  ScoreOptions images_only = s.score;
+  images_only.prior.reset();
+  const std::uint64_t all_segments = s.schedule.RenderedSegments(s.schedule.rounds.size(), 0);
+  nlohmann::json per_frame = nlohmann::json::array();
+  run_support::FramePrefetcher prefetch(in, frames.back() + 1);
+  const std::size_t rows = frames.size();
+  for (std::size_t i = 0; i < rows && !stop(); ++i) {
+    engine.SetImages(prefetch.Get(frames[i], i + 1 < rows ? frames[i + 1] : -1));
+    EngineObjective objective(engine, s.model, images_only);
+    const body::Pose one[] = {e.poses[i]};
+    const double before = objective.Evaluate(one, all_segments, 0)[0];
+    const SplitResult split =
+        SplitLongAxis(objective, s.model, s.refine.split, s.schedule.free, e.poses[i], before, all_segments);
+    per_frame.push_back(
+        {{"frame", frames[i]}, {"score_before", before}, {"score", split.score}, {"turns_kept", split.turns_kept}});
+    if (split.turns_kept == 0) continue;
+    e.poses[i] = split.pose;
+    e.scores[i] = split.score;
+    if (s.output.sensitivity)
+      e.sensitivity[i] = DofSensitivity(objective, split.pose, split.score, all_segments, 0, s.schedule.FreeDofs(),
+                                        SensitivityOptions{});
+  }
+  return per_frame;
 }
 
 }  // namespace
@@ -433,27 +465,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
     // sequence), but the next repeat starts from it (docs/track.md session
     // 12). Not journaled: a resumed run does it again (it is deterministic).
     if (!summary.interrupted && !written.poses.empty() && !s.refine.split.turns.empty()) {
-      ScoreOptions images_only = s.score;
-      images_only.prior.reset();
-      const std::uint64_t all_segments = s.schedule.RenderedSegments(s.schedule.rounds.size(), 0);
-      nlohmann::json per_frame = nlohmann::json::array();
-      FramePrefetcher prefetch(in, frames.back() + 1);
-      for (std::size_t i = 0; i < rows && !stop_requested(); ++i) {
-        engine.engine->SetImages(prefetch.Get(frames[i], i + 1 < rows ? frames[i + 1] : -1));
-        EngineObjective objective(*engine.engine, s.model, images_only);
-        const body::Pose one[] = {written.poses[i]};
-        const double before = objective.Evaluate(one, all_segments, 0)[0];
-        const SplitResult split =
-            SplitLongAxis(objective, s.model, s.refine.split, s.schedule.free, written.poses[i], before, all_segments);
-        per_frame.push_back({{"frame", frames[i]}, {"score_before", before}, {"score", split.score},
-                             {"turns_kept", split.turns_kept}});
-        if (split.turns_kept == 0) continue;
-        written.poses[i] = split.pose;
-        written.scores[i] = split.score;
-        if (s.output.sensitivity)
-          written.sensitivity[i] = DofSensitivity(objective, split.pose, split.score, all_segments, 0,
-                                                  s.schedule.FreeDofs(), SensitivityOptions{});
-      }
+      nlohmann::json per_frame = SplitRows(*engine.engine, s, in, frames, written, stop_requested);
       if (!stop_requested()) {
         json["split"].push_back({{"repeat", repeat}, {"frames", per_frame}});
         write_rows(written);
