@@ -169,7 +169,8 @@ void Run(const DemoArgs& a) {
   const std::vector<std::string> moved = eval::VaryingVariables(truth_table);
   if (moved.empty()) throw InputError(truth, "", "no variable changes over the frames (pick more than one frame)");
   std::vector<std::string> long_axis;
-  for (int d : session.refine.split.turns) long_axis.push_back(body::DofNames(model).at(static_cast<std::size_t>(d)));
+  const std::vector<std::string> dof_names = body::DofNames(model);
+  for (int d : session.refine.split.turns) long_axis.push_back(dof_names.at(static_cast<std::size_t>(d)));
   const Result forward = Compare(model, ro.out_dir, so.out_dir, moved, long_axis, truth_table);
   const std::string& refined_dir = refined.out_dir;
   const bool have_refined = refined.passes > 0 || !refined.sweep_improved.empty();

@@ -181,8 +181,10 @@ nlohmann::json SplitJson(const Session& s) {
 
 // The long-axis split (track/split.h) of every row of `e`, in place, on the
 // images' score alone (and the row's sensitivity again where it moved, with
-// output.sensitivity); stops early when `stop` says so. Returns per row the
-// frame, its score before and after and the turns kept (summary.json).
+// output.sensitivity); stops early when `stop` says so. e.scores are the
+// rows' image scores (level 0, every scheduled segment), as a pass leaves
+// them. Returns per row the frame, its score before and after and the turns
+// kept (summary.json).
 nlohmann::json SplitRows(engine::Engine& engine, const Session& s, SessionInputs& in, const std::vector<int>& frames,
                          Estimates& e, const std::function<bool()>& stop) {
   ScoreOptions images_only = s.score;
@@ -194,8 +196,7 @@ nlohmann::json SplitRows(engine::Engine& engine, const Session& s, SessionInputs
   for (std::size_t i = 0; i < rows && !stop(); ++i) {
     engine.SetImages(prefetch.Get(frames[i], i + 1 < rows ? frames[i + 1] : -1));
     EngineObjective objective(engine, s.model, images_only);
-    const body::Pose one[] = {e.poses[i]};
-    const double before = objective.Evaluate(one, all_segments, 0)[0];
+    const double before = e.scores[i];
     const SplitResult split =
         SplitLongAxis(objective, s.model, s.refine.split, s.schedule.free, e.poses[i], before, all_segments);
     per_frame.push_back(

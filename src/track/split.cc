@@ -58,10 +58,10 @@ std::optional<double> BestSplitTurn(const AimedMoves& aimed, const LongAxisSplit
       fb = bounded(b);
     }
   }
-  const double refined = 0.5 * (lo + hi);
-  if (bounded(refined) < best_cost) {
+  const double refined = 0.5 * (lo + hi), refined_cost = bounded(refined);
+  if (refined_cost < best_cost) {
     best_turn = refined;
-    best_cost = bounded(refined);
+    best_cost = refined_cost;
   }
   if (best_cost >= current - 1e-6) return std::nullopt;
   return best_turn;
