@@ -22,6 +22,10 @@ bool ParseLighting(const Fields& f, engine::Lighting& lighting) {
     light.cone_half_angle_deg = l.Positive("cone_half_angle", light.cone_half_angle_deg);
     if (light.cone_half_angle_deg > 180) l.Fail("cone_half_angle", "must be in (0, 180] degrees");
     light.penumbra_deg = l.NonNegative("penumbra", light.penumbra_deg);
+    // The fall-off lies inside the cone: a wider one has no meaning (the
+    // engine would start it at the axis), so it is a typo to report.
+    if (light.penumbra_deg > light.cone_half_angle_deg)
+      l.Fail("penumbra", "must not exceed cone_half_angle (" + ShortestDouble(light.cone_half_angle_deg) + " degrees)");
     light.intensity = l.NonNegative("intensity", light.intensity);
     lighting.lights.push_back(light);
   }

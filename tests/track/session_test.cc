@@ -187,6 +187,9 @@ TEST_CASE("session errors are one line naming the file and the key") {
              Contains("lighting.light[0].position: required"));
   CHECK_THAT(ParseError(kMinimal + "[lighting]\n[[lighting.light]]\nposition = [1, 2]\n"),
              Contains("lighting.light[0].position: expected an array of 3 numbers"));
+  CHECK_THAT(ParseError(kMinimal + "[lighting]\n[[lighting.light]]\nposition = [1, 2, 3]\ncone_half_angle = 30\n"
+                                   "penumbra = 40\n"),
+             Contains("session.toml: lighting.light[0].penumbra: must not exceed cone_half_angle (30 degrees)"));
   CHECK_THAT(ParseError(kMinimal + "[score]\nbackground = true\n"),
              Contains("score.background: true needs a background for every camera"));
   CHECK_THAT(ParseError(kMinimal + "[track]\nfixed = [\"l_shoulda\"]\n"), Contains("track.fixed"));
