@@ -248,7 +248,8 @@ void AddDemoCommand(CLI::App& app) {
   auto args = std::make_shared<DemoArgs>();
   CLI::App* cmd = app.add_subcommand(
       "demo", "Render a synthetic movement, track it with all 57 DoF free and compare with the truth (embedded data)");
-  cmd->add_option("--out", args->out, "Output folder (default: a new /tmp/ellitrack-demo-XXXXXX, kept)");
+  cmd->add_option("--out", args->out, "Output folder (default: a new /tmp/ellitrack-demo-XXXXXX, kept)")
+      ->check(NonEmptyPath());
   cmd->add_option("--motion", args->motion,
                   "Motion: half_twisting_somersault, star_jump, piked_somersault (assets/motions) or a pose CSV");
   cmd->add_option("--scene", args->scene, "Scene file (default: assets/scenes/paper.toml)");

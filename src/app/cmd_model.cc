@@ -81,7 +81,7 @@ void AddModelCommand(CLI::App& app) {
       ->check(FiniteRange(0.3, 3.0));
   cmd->add_option("--mass", opt->request.mass_kg, "Scale the girths to this total mass (kg)")
       ->check(FiniteRange(1.0, 500.0));
-  cmd->add_option("--out", opt->out, "Write the resulting model file (TOML)");
+  cmd->add_option("--out", opt->out, "Write the resulting model file (TOML)")->check(NonEmptyPath());
   cmd->add_option("--preview", opt->preview, "Write front and left views of the pose (PNG), drawn by the renderer");
   cmd->add_option("--set", opt->set, "DOF=VALUE for the preview pose (degrees, metres), e.g. l_knee_flexion=60")
       ->delimiter(',');

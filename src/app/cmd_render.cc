@@ -26,7 +26,8 @@ void AddRenderCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("render", "Draw model / segment / target-through-mask images for given poses");
   cmd->add_option("session", args->session, "Session file (TOML)")->required();
   cmd->add_option("--pose", args->pose, "Pose CSV (frame,time,DoF...,score), e.g. a run's pose.csv")->required();
-  cmd->add_option("--out", args->out, "Output folder (<camera>/<frame>_{model,segment,target}.png)")->required();
+  cmd->add_option("--out", args->out, "Output folder (<camera>/<frame>_{model,segment,target}.png)")
+      ->check(NonEmptyPath())->required();
   cmd->add_option("--frames", args->frames, "Frame range A:B of the rows to draw (default: all)");
   cmd->add_option("--device", args->device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
   cmd->callback([args] {

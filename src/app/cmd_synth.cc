@@ -74,7 +74,7 @@ void AddSynthCommand(CLI::App& app) {
       "synth", "Render a synthetic multi-view sequence of a motion, with its truth and a session file");
   cmd->add_option("scene", args->scene, "Scene file (TOML): cameras, lighting, background")->required();
   cmd->add_option("--motion", args->motion, "Pose CSV (frame,time,DoF...,score) of the motion")->required();
-  cmd->add_option("--out", args->out, "Output folder")->required();
+  cmd->add_option("--out", args->out, "Output folder")->check(NonEmptyPath())->required();
   cmd->add_option("--noise", args->noise, "Pixel noise sigma, grey levels of 255 (default 2)");
   cmd->add_option("--blur", args->blur, "Gaussian blur sigma, pixels (default 0.5; 0 = none)");
   cmd->add_option("--seed", args->seed, "Random seed of the pixel noise, the target body's perturbation and the digitising (default 1)");

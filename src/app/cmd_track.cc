@@ -47,6 +47,11 @@ CLI::Validator FiniteRange(double lo, double hi) {
       "FLOAT in [" + track::ShortestDouble(lo) + ", " + track::ShortestDouble(hi) + "]");
 }
 
+CLI::Validator NonEmptyPath() {
+  return CLI::Validator(
+      [](std::string& text) { return text.empty() ? std::string("must not be empty") : std::string(); }, "PATH");
+}
+
 std::string AssetPath(const std::string& relative) {
   const char* dir = std::getenv("ELLITRACK_ASSET_DIR");
   return std::string(dir && *dir ? dir : ELLITRACK_ASSET_DIR) + "/" + relative;
@@ -169,7 +174,8 @@ void AddRefineCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "refine", "Search every tracked frame again from its neighbours' mean, keep what scores better (DIR/refined/)");
   cmd->add_option("session", args->session, "Session file (TOML), see docs/session.md")->required();
-  cmd->add_option("--out", args->run.dir, "The track's output folder (default: the session's output.folder)");
+  cmd->add_option("--out", args->run.dir, "The track's output folder (default: the session's output.folder)")
+      ->check(NonEmptyPath());
   cmd->add_option("--passes", args->run.passes, "Passes over the sequence (default: the session's refine.passes)")
       ->check(CLI::Range(0, 100));
   cmd->add_option("--smoothness", args->run.smoothness,
@@ -193,7 +199,8 @@ void AddTrackCommand(CLI::App& app) {
   auto args = std::make_shared<TrackArgs>();
   CLI::App* cmd = app.add_subcommand("track", "Track a session's frames (pose.csv, joints.csv, summary.json, images)");
   cmd->add_option("session", args->session, "Session file (TOML), see docs/session.md")->required();
-  cmd->add_option("--out", args->run.out_dir, "Output folder (default: the session's output.folder)");
+  cmd->add_option("--out", args->run.out_dir, "Output folder (default: the session's output.folder)")
+      ->check(NonEmptyPath());
   cmd->add_option("--frames", args->run.frames, "Frame range A:B (frames A..B-1; default: the session's)");
   cmd->add_flag("--resume", args->run.resume, "Continue after the last complete frame of pose.csv");
   cmd->add_option("--device", args->run.device, "Vulkan device name (substring), or 'cpu' for the CPU twin");

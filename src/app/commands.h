@@ -37,6 +37,9 @@ struct ExitCode {
 
 // CLI11 validator: a finite number in [lo, hi] (CLI::Range lets nan through).
 CLI::Validator FiniteRange(double lo, double hi);
+// CLI11 validator: a non-empty path (`--out ""`, e.g. from an unset shell
+// variable, would otherwise mean "the default folder" and overwrite it).
+CLI::Validator NonEmptyPath();
 
 // A one-line progress bar on stderr (frames done, fields/s, ETA).
 void PrintProgress(const track::Progress& p);

@@ -128,6 +128,12 @@ TEST_CASE("ellitrack track fails with one line and exit code 1") {
     RequireOneLineError(Run(dir, "track " + session + " --out " + dir.File("afile")),
                         dir.File("afile") + ": --out: cannot create the folder");
   }
+  SECTION("an empty --out is refused, not taken for the session's folder") {
+    RequireOneLineError(Run(dir, "track " + session + " --out ''"), "--out: must not be empty");
+    RequireOneLineError(Run(dir, "refine " + session + " --out ''"), "--out: must not be empty");
+    RequireOneLineError(Run(dir, "render " + session + " --pose x.csv --out ''"), "--out: must not be empty");
+    CHECK(!fs::exists(dir.File("out")));
+  }
   SECTION("inf in the session") {
     track::testing::WriteText(session, "fps = inf\n" + text);
     RequireOneLineError(Run(dir, "track " + session), "session.toml: fps: must be a finite number, not inf");
