@@ -9,6 +9,7 @@ add_library(ellitrack_track STATIC
   prediction.cc
   moves.cc
   split.cc
+  root_search.cc
   frame_tracker.cc
   lighting_toml.cc
   session.cc

@@ -22,6 +22,7 @@
 #include "track/frame_tracker.h"
 #include "track/prediction.h"
 #include "track/schedule.h"
+#include "track/root_search.h"
 #include "track/split.h"
 
 namespace ellitrack::track {
@@ -63,6 +64,10 @@ struct RefineOptions {
   // angles split the same picture differently (docs/track.md, session 12;
   // again from unsplit rows gained nothing).
   int repeats = 2;
+  // After the last repeat, on the rows written: the six root DoF searched
+  // jointly as composed aimed moves (track/root_search.h), each row kept
+  // when it scores lower. generations = 0: off.
+  RootSearchOptions root_search;
 };
 
 // Start of each frame in one pass: frames with both neighbours in the

@@ -16,6 +16,7 @@
 #include "track/frame_tracker.h"
 #include "track/refine.h"
 #include "track/refine_journal.h"
+#include "track/root_search.h"
 #include "track/run.h"
 #include "track/run_support.h"
 #include "track/session_inputs.h"
@@ -179,14 +180,24 @@ nlohmann::json SplitJson(const Session& s) {
           {"range_deg", s.refine.split.range_deg}};
 }
 
-// The long-axis split (track/split.h) of every row of `e`, in place, on the
-// images' score alone (and the row's sensitivity again where it moved, with
-// output.sensitivity); stops early when `stop` says so. e.scores are the
-// rows' image scores (level 0, every scheduled segment), as a pass leaves
-// them. Returns per row the frame, its score before and after and the turns
-// kept (summary.json).
-nlohmann::json SplitRows(engine::Engine& engine, const Session& s, SessionInputs& in, const std::vector<int>& frames,
-                         Estimates& e, const std::function<bool()>& stop) {
+// One post-processing step of the written rows `e`, in place (the split,
+// the root search): `improve` is given each row's objective (the images'
+// score alone, level 0, every scheduled segment), pose and score (e.scores
+// are those image scores, as a pass leaves them) and returns the row's new
+// pose and score, whether it changed, and what summary.json records of it.
+// A row that changed gets its sensitivity again (output.sensitivity). Stops
+// early when `stop` says so. Returns per row `frame`, `score_before`,
+// `score` and the step's own fields.
+struct RowChange {
+  body::Pose pose;
+  double score = 0.0;
+  bool changed = false;
+  nlohmann::json record = nlohmann::json::object();
+};
+using RowStep = std::function<RowChange(Objective&, const body::Pose&, double, std::uint64_t)>;
+
+nlohmann::json ImproveRows(engine::Engine& engine, const Session& s, SessionInputs& in, const std::vector<int>& frames,
+                           Estimates& e, const std::function<bool()>& stop, const RowStep& improve) {
   ScoreOptions images_only = s.score;
   images_only.prior.reset();
   const std::uint64_t all_segments = s.schedule.RenderedSegments(s.schedule.rounds.size(), 0);
@@ -197,18 +208,32 @@ nlohmann::json SplitRows(engine::Engine& engine, const Session& s, SessionInputs
     engine.SetImages(prefetch.Get(frames[i], i + 1 < rows ? frames[i + 1] : -1));
     EngineObjective objective(engine, s.model, images_only);
     const double before = e.scores[i];
-    const SplitResult split =
-        SplitLongAxis(objective, s.model, s.refine.split, s.schedule.free, e.poses[i], before, all_segments);
-    per_frame.push_back(
-        {{"frame", frames[i]}, {"score_before", before}, {"score", split.score}, {"turns_kept", split.turns_kept}});
-    if (split.turns_kept == 0) continue;
-    e.poses[i] = split.pose;
-    e.scores[i] = split.score;
+    RowChange c = improve(objective, e.poses[i], before, all_segments);
+    nlohmann::json record = {{"frame", frames[i]}, {"score_before", before}, {"score", c.score}};
+    record.update(c.record);
+    per_frame.push_back(std::move(record));
+    if (!c.changed) continue;
+    e.poses[i] = std::move(c.pose);
+    e.scores[i] = c.score;
     if (s.output.sensitivity)
-      e.sensitivity[i] = DofSensitivity(objective, split.pose, split.score, all_segments, 0, s.schedule.FreeDofs(),
+      e.sensitivity[i] = DofSensitivity(objective, e.poses[i], e.scores[i], all_segments, 0, s.schedule.FreeDofs(),
                                         SensitivityOptions{});
   }
   return per_frame;
+}
+
+// A row's long-axis split (track/split.h).
+RowChange SplitRow(const Session& s, Objective& objective, const body::Pose& pose, double score,
+                   std::uint64_t segments) {
+  const SplitResult split = SplitLongAxis(objective, s.model, s.refine.split, s.schedule.free, pose, score, segments);
+  return {split.pose, split.score, split.turns_kept > 0, {{"turns_kept", split.turns_kept}}};
+}
+
+// The root search (track/root_search.h) of a row: kept when it scores lower.
+RowChange SearchRootRow(const Session& s, Objective& objective, const body::Pose& pose, double score,
+                        std::uint64_t segments) {
+  const RootSearchResult r = SearchRoot(objective, s.model, s.schedule.free, pose, score, segments, s.refine.root_search);
+  return {r.pose, r.score, r.score < score, {{"evaluations", r.evaluations}}};
 }
 
 }  // namespace
@@ -275,6 +300,11 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
                            {"sweeps", sweeps},
                            {"repeats", repeats},
                            {"split", SplitJson(s)},
+                           {"root_search", {{"generations", s.refine.root_search.generations},
+                                            {"population", s.refine.root_search.population},
+                                            {"sigma", s.refine.root_search.sigma},
+                                            {"unit_m", s.refine.root_search.unit_m},
+                                            {"unit_deg", s.refine.root_search.unit_deg}}},
                            {"schedule", s.schedule_text}}},
                          {"device", summary.device},
                          {"passes", nlohmann::json::array()}};
@@ -466,13 +496,31 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
     // sequence), but the next repeat starts from it (docs/track.md session
     // 12). Not journaled: a resumed run does it again (it is deterministic).
     if (!summary.interrupted && !written.poses.empty() && !s.refine.split.turns.empty()) {
-      nlohmann::json per_frame = SplitRows(*engine.engine, s, in, frames, written, stop_requested);
+      nlohmann::json per_frame = ImproveRows(*engine.engine, s, in, frames, written, stop_requested,
+                                             [&s](Objective& o, const body::Pose& p, double f, std::uint64_t seg) {
+                                               return SplitRow(s, o, p, f, seg);
+                                             });
       if (!stop_requested()) {
         json["split"].push_back({{"repeat", repeat}, {"frames", per_frame}});
         write_rows(written);
       } else {
         summary.interrupted = true;
       }
+    }
+  }
+  // The root search (track/root_search.h) of the rows written, once, after
+  // the last repeat's split. Not journaled (deterministic, done again on
+  // resume). Its rows are what the files hold; no search starts from them.
+  if (!summary.interrupted && !written.poses.empty() && s.refine.root_search.generations > 0) {
+    nlohmann::json per_frame = ImproveRows(*engine.engine, s, in, frames, written, stop_requested,
+                                           [&s](Objective& o, const body::Pose& p, double f, std::uint64_t seg) {
+                                             return SearchRootRow(s, o, p, f, seg);
+                                           });
+    if (!stop_requested()) {
+      json["root_search"] = std::move(per_frame);
+      write_rows(written);
+    } else {
+      summary.interrupted = true;
     }
   }
   if (!summary.interrupted && replayed < journal.entries().size())

@@ -118,9 +118,31 @@ LongAxisSplit ParseSplit(const Fields& f, const body::BodyModel& model, const Lo
   return split;
 }
 
+// [refine.root_search] over the defaults (track/root_search.h).
+RootSearchOptions ParseRootSearch(const Fields& f, RootSearchOptions o) {
+  f.CheckKeys({"generations", "population", "sigma", "unit_m", "unit_deg"});
+  if (const auto g = f.Integer("generations")) {
+    if (*g < 0) f.Fail("generations", "must be >= 0");
+    o.generations = static_cast<int>(*g);
+  }
+  if (const auto p = f.Integer("population")) {
+    if (*p < 4) f.Fail("population", "must be >= 4");
+    o.population = static_cast<int>(*p);
+  }
+  o.sigma = f.Positive("sigma", o.sigma);
+  o.unit_m = f.Positive("unit_m", o.unit_m);
+  o.unit_deg = f.Positive("unit_deg", o.unit_deg);
+  return o;
+}
+
 // After the schedule: first_round must be one of its rounds.
 void ParseRefine(const Fields& f, Session& s) {
-  f.CheckKeys({"passes", "first_round", "smoothness", "sweeps", "split", "repeats"});
+  f.CheckKeys({"passes", "first_round", "smoothness", "sweeps", "split", "repeats", "root_search"});
+  if (f.table().contains("root_search")) {
+    if (!f.table().get("root_search")->is_table()) f.Fail("root_search", "must be a table ([refine.root_search])");
+    const Fields rs(*f.table().get("root_search")->as_table(), f.file(), f.Key("root_search"));
+    s.refine.root_search = ParseRootSearch(rs, s.refine.root_search);
+  }
   if (const auto repeats = f.Integer("repeats")) {
     if (*repeats < 1) f.Fail("repeats", "must be >= 1");
     s.refine.repeats = *repeats;

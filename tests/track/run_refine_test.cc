@@ -145,7 +145,8 @@ TEST_CASE("refine repeats end with the long-axis split: same images' score, the 
                    .output = "montage = false\n",
                    .refine = "repeats = 2\n",
                    .reduced_schedule = false});
-  const Session on = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
+  Session on = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
+  on.refine.root_search.generations = 0;  // the split alone (root search: its own test)
   Session off = on;
   off.refine.split.turns.clear();
   REQUIRE(on.refine.split.turns.size() == 8);
@@ -229,10 +230,90 @@ TEST_CASE("refine repeats end with the long-axis split: same images' score, the 
   CHECK(ReadFile(dir.File("cut/refined/sensitivity.csv")) == ReadFile(dir.File("on/refined/sensitivity.csv")));
 }
 
+TEST_CASE("refine ends with the root search: rows kept only when they score lower, recorded in summary.json") {
+  test_support::TempDir dir;
+  const std::string path = testing::WriteSessionFixture(
+      dir.path(), {.frames = 2,
+                   .extra = "[track]\nmax_evaluations = 100\n[[track.round]]\nlevel = 0\nmethod = \"single\"\n"
+                            "step_scale = 0.25\nwhole_body = true\n",
+                   .output = "montage = false\n",
+                   .refine = "repeats = 1\n[refine.root_search]\ngenerations = 30\npopulation = 8\n",
+                   .reduced_schedule = false});  // all 57 DoF free: the root's aimed moves apply
+  const Session on = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
+  REQUIRE(on.refine.root_search.generations == 30);
+  REQUIRE(on.refine.root_search.population == 8);
+  Session off = on;
+  off.refine.root_search.generations = 0;
+  RunOptions track;
+  track.out_dir = dir.File("t");
+  REQUIRE(RunTrack(on, track).frames == 2);
+  // The pelvis moved off the track's estimate (root_x, root_z and the
+  // somersault together), as the refinements leave it.
+  const io::PoseTable tracked = io::ReadPoseCsv(dir.File("t/pose.csv"));
+  const AimedMoves aimed(on.model);
+  for (const char* d : {"on", "off"}) {
+    fs::create_directories(dir.File(d));
+    io::PoseCsvWriter w(dir.File(std::string(d) + "/pose.csv"), tracked.dof_names);
+    for (const io::PoseRow& row : tracked.rows) {
+      body::Pose p{row.dof};
+      for (const auto& [dof, delta] : {std::pair<int, double>{0, 0.01}, {2, -0.008}, {3, 3.0}})
+        if (const auto moved = aimed.Move(p, dof, delta)) p = *moved;
+      w.Write(row.frame, row.time, p.dof, row.score);
+    }
+  }
+  RefineRunOptions ro;
+  ro.passes = 1;
+  ro.smoothness = {0.0};
+  ro.sweeps = 0;
+  ro.dir = dir.File("on");
+  const RefineSummary rs = RunRefine(on, ro);
+  CHECK(rs.validation_messages.empty());
+  ro.dir = dir.File("off");
+  RunRefine(off, ro);
+  const io::PoseTable searched = io::ReadPoseCsv(dir.File("on/refined/pose.csv"));
+  const io::PoseTable plain = io::ReadPoseCsv(dir.File("off/refined/pose.csv"));
+  REQUIRE(searched.rows.size() == 2);
+  REQUIRE(plain.rows.size() == 2);
+  const nlohmann::json sj = nlohmann::json::parse(ReadFile(dir.File("on/refined/summary.json")));
+  CHECK(sj["settings"]["root_search"]["generations"].get<int>() == 30);
+  REQUIRE(sj["root_search"].size() == 2);
+  CHECK_FALSE(nlohmann::json::parse(ReadFile(dir.File("off/refined/summary.json"))).contains("root_search"));
+  int lowered = 0;
+  for (std::size_t f = 0; f < 2; ++f) {
+    INFO("frame " << f);
+    const nlohmann::json& r = sj["root_search"][f];
+    CHECK(r["frame"].get<int>() == searched.rows[f].frame);
+    CHECK(r["evaluations"].get<long>() == 30 * 8);
+    CHECK(r["score_before"].get<double>() == Approx(plain.rows[f].score).epsilon(1e-9));
+    CHECK(r["score"].get<double>() <= r["score_before"].get<double>());
+    CHECK(searched.rows[f].score == Approx(r["score"].get<double>()).epsilon(1e-9));
+    if (r["score"].get<double>() < r["score_before"].get<double>() - 1.0) ++lowered;
+  }
+  // The pelvis moved; aimed moves keep the limbs' distal points, so the
+  // wrists stay (the knees too where no hip limit bites: not checked).
+  const io::JointsTable ja = io::ReadJointsCsv(dir.File("on/refined/joints.csv"));
+  const io::JointsTable jb = io::ReadJointsCsv(dir.File("off/refined/joints.csv"));
+  REQUIRE(ja.rows.size() == 2);
+  auto moved = [&](std::size_t f, const char* name) {
+    const auto at = std::find(ja.joint_names.begin(), ja.joint_names.end(), name);
+    REQUIRE(at != ja.joint_names.end());
+    const std::size_t j = static_cast<std::size_t>(at - ja.joint_names.begin());
+    return glm::length(ja.rows[f].centres[j] - jb.rows[f].centres[j]);
+  };
+  for (std::size_t f = 0; f < 2; ++f) {
+    INFO("frame " << f);
+    CHECK(moved(f, "root") > 2e-3);
+    CHECK(moved(f, "l_wrist") < 1e-3);
+    CHECK(moved(f, "r_wrist") < 1e-3);
+  }
+  CHECK(lowered == 2);  // the moved pelvis is worth searching in both frames
+}
+
 TEST_CASE("refine with several smoothness values: per frame the lowest image score of the refinements") {
   test_support::TempDir dir;
   const std::string path = testing::WriteSessionFixture(dir.path(), {.frames = 3, .output = "montage = false\n"});
-  const Session s = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
+  Session s = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
+  s.refine.root_search.generations = 0;  // the pick's rows as written (the root search would move them after)
   RunOptions track;
   track.out_dir = dir.File("t");
   track.frames = "0:3";

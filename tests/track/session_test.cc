@@ -162,6 +162,17 @@ TEST_CASE("session errors are one line naming the file and the key") {
   CHECK_THAT(ParseError(kMinimal + "[refine]\nsweeps = true\n"), Contains("refine.sweeps"));
   CHECK_THAT(ParseError(kMinimal + "[refine]\nsplit = 3\n"), Contains("session.toml: refine.split: must be a table"));
   CHECK_THAT(ParseError(kMinimal + "[refine]\nrepeats = 0\n"), Contains("session.toml: refine.repeats: must be >= 1"));
+  CHECK(Parse(kMinimal).refine.root_search.generations == 80);
+  CHECK(Parse(kMinimal + "[refine.root_search]\ngenerations = 0\n").refine.root_search.generations == 0);
+  CHECK(Parse(kMinimal + "[refine.root_search]\npopulation = 16\nsigma = 0.25\n").refine.root_search.sigma == 0.25);
+  CHECK_THAT(ParseError(kMinimal + "[refine.root_search]\npopulation = 3\n"),
+             Contains("session.toml: refine.root_search.population: must be >= 4"));
+  CHECK_THAT(ParseError(kMinimal + "[refine.root_search]\ngenerations = -1\n"),
+             Contains("refine.root_search.generations: must be >= 0"));
+  CHECK_THAT(ParseError(kMinimal + "[refine.root_search]\nunit_m = 0\n"), Contains("refine.root_search.unit_m"));
+  CHECK_THAT(ParseError(kMinimal + "[refine.root_search]\nsteps = 3\n"),
+             Contains("refine.root_search.steps: unknown key"));
+  CHECK_THAT(ParseError(kMinimal + "[refine]\nroot_search = 3\n"), Contains("refine.root_search: must be a table"));
   CHECK_THAT(ParseError(kMinimal + "[refine]\nrepeats = 1.5\n"), Contains("refine.repeats"));
   CHECK_THAT(ParseError(kMinimal + "[refine.split]\nturns = [\"l_elbow_twist\"]\n"),
              Contains("refine.split.turns[0]: not a joint angle of the model: 'l_elbow_twist'"));
