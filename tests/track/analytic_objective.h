@@ -3,10 +3,13 @@
 #pragma once
 
 #include <cstddef>
+#include <set>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include "body/kinematics.h"
 #include "body/model.h"
 #include "track/optimiser.h"
 
@@ -40,6 +43,42 @@ class Quadratic final : public Objective {
  private:
   std::vector<int> dofs_;
   std::vector<double> centre_, w_;
+};
+
+// What the images of a body fix, with exact answers: every joint centre
+// (1 per mm^2) and the world orientation of every segment but the `round`
+// ones (a round segment's turn about its own axis is invisible). Zero at
+// `target`'s world pose; counts the batches. Borrows the model.
+class WorldPose final : public Objective {
+ public:
+  WorldPose(const body::BodyModel& model, const body::Pose& target, std::set<std::string> round = {})
+      : Objective(model), target_(body::SegmentTransforms(model, target)),
+        centres_(body::JointCentres(model, target)), round_(std::move(round)) {}
+  int batches = 0;
+
+ protected:
+  std::vector<double> DoEvaluate(std::span<const body::Pose> poses, std::uint64_t, int, const body::Pose*) override {
+    ++batches;
+    std::vector<double> out;
+    for (const body::Pose& p : poses) {
+      const std::vector<Rigid3> t = body::SegmentTransforms(model(), p);
+      const std::vector<glm::dvec3> c = body::JointCentres(model(), p);
+      double f = 0;
+      for (std::size_t j = 0; j < c.size(); ++j) f += 1e6 * glm::dot(c[j] - centres_[j], c[j] - centres_[j]);
+      for (std::size_t s = 0; s < t.size(); ++s) {
+        if (round_.count(model().segments[s].name)) continue;
+        const glm::dmat3 d = t[s].rotation - target_[s].rotation;
+        for (int i = 0; i < 3; ++i) f += 1e4 * glm::dot(d[i], d[i]);
+      }
+      out.push_back(f);
+    }
+    return out;
+  }
+
+ private:
+  std::vector<Rigid3> target_;
+  std::vector<glm::dvec3> centres_;
+  std::set<std::string> round_;
 };
 
 }  // namespace ellitrack::track::testing

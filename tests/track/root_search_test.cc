@@ -7,6 +7,7 @@
 #include "body/kinematics.h"
 #include "core/error.h"
 #include "track/moves.h"
+#include "analytic_objective.h"
 #include "synthetic_sequence.h"
 
 namespace ellitrack::track {
@@ -16,37 +17,7 @@ const body::BodyModel& Adult() { return testing::AdultModel(); }
 
 int Dof(const std::string& name) { return body::FindDof(Adult(), name); }
 
-// Zero at `target`: every joint centre (1 per mm^2) and every segment's
-// world orientation; counts the batches.
-class WorldPose final : public Objective {
- public:
-  explicit WorldPose(const body::Pose& target)
-      : Objective(Adult()), target_(body::SegmentTransforms(Adult(), target)),
-        centres_(body::JointCentres(Adult(), target)) {}
-  int batches = 0;
-
- protected:
-  std::vector<double> DoEvaluate(std::span<const body::Pose> poses, std::uint64_t, int, const body::Pose*) override {
-    ++batches;
-    std::vector<double> out;
-    for (const body::Pose& p : poses) {
-      const std::vector<Rigid3> t = body::SegmentTransforms(model(), p);
-      const std::vector<glm::dvec3> c = body::JointCentres(model(), p);
-      double f = 0;
-      for (std::size_t j = 0; j < c.size(); ++j) f += 1e6 * glm::dot(c[j] - centres_[j], c[j] - centres_[j]);
-      for (std::size_t s = 0; s < t.size(); ++s) {
-        const glm::dmat3 d = t[s].rotation - target_[s].rotation;
-        for (int i = 0; i < 3; ++i) f += 1e4 * glm::dot(d[i], d[i]);
-      }
-      out.push_back(f);
-    }
-    return out;
-  }
-
- private:
-  std::vector<Rigid3> target_;
-  std::vector<glm::dvec3> centres_;
-};
+using testing::WorldPose;
 
 body::Pose Flight() {
   body::Pose p = body::ZeroPose(Adult());
@@ -77,7 +48,7 @@ body::Pose PelvisOff(const body::Pose& truth) {
 TEST_CASE("root search: the pelvis brought back along the composed aimed moves") {
   const body::Pose truth = Flight();
   const body::Pose start = PelvisOff(truth);
-  WorldPose objective(truth);
+  WorldPose objective(Adult(), truth);
   const body::Pose one[] = {start};
   const double f0 = objective.Evaluate(one, 0, 0)[0];
   REQUIRE(f0 > 10.0);
@@ -104,7 +75,7 @@ TEST_CASE("root search: the pelvis brought back along the composed aimed moves")
 
 TEST_CASE("root search: nothing lower, nothing free or no generations leave the pose") {
   const body::Pose truth = Flight();
-  WorldPose objective(truth);
+  WorldPose objective(Adult(), truth);
   const std::vector<bool> free(static_cast<std::size_t>(Adult().DofCount()), true);
   // At the minimum: every candidate scores higher, the pose stays.
   const RootSearchResult at_min = SearchRoot(objective, Adult(), free, truth, 0.0, 0, RootSearchOptions{});

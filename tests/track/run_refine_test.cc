@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -34,6 +35,29 @@ std::size_t LineCount(const std::string& path) {
   std::size_t lines = 0;
   for (char c : ReadFile(path)) lines += c == '\n' ? 1 : 0;
   return lines;
+}
+
+// One short full-resolution round with every DoF free (the aimed moves apply).
+constexpr const char* kShortRound =
+    "[track]\nmax_evaluations = 100\n[[track.round]]\nlevel = 0\nmethod = \"single\"\nstep_scale = 0.25\n"
+    "whole_body = true\n";
+
+// dir/on/pose.csv and dir/off/pose.csv: the rows of `tracked`, each moved by
+// the aimed moves (DoF, delta) in turn (one that would leave the limits is
+// skipped), for two refinements to start from.
+void WriteMovedCopies(const test_support::TempDir& dir, const io::PoseTable& tracked, const body::BodyModel& model,
+                      const std::vector<std::pair<int, double>>& moves) {
+  const AimedMoves aimed(model);
+  for (const char* d : {"on", "off"}) {
+    fs::create_directories(dir.File(d));
+    io::PoseCsvWriter w(dir.File(std::string(d) + "/pose.csv"), tracked.dof_names);
+    for (const io::PoseRow& row : tracked.rows) {
+      body::Pose p{row.dof};
+      for (const auto& [dof, delta] : moves)
+        if (const auto moved = aimed.Move(p, dof, delta)) p = *moved;
+      w.Write(row.frame, row.time, p.dof, row.score);
+    }
+  }
 }
 
 TEST_CASE("refine: every frame searched again, kept only when it scores better, written per pass") {
@@ -140,8 +164,7 @@ TEST_CASE("refine repeats end with the long-axis split: same images' score, the 
   // All 57 DoF free (the split's turns too), one short full-resolution round.
   const std::string path = testing::WriteSessionFixture(
       dir.path(), {.frames = 2,
-                   .extra = "[track]\nmax_evaluations = 100\n[[track.round]]\nlevel = 0\nmethod = \"single\"\n"
-                            "step_scale = 0.25\nwhole_body = true\n",
+                   .extra = kShortRound,
                    .output = "montage = false\n",
                    .refine = "repeats = 2\n",
                    .reduced_schedule = false});
@@ -156,18 +179,10 @@ TEST_CASE("refine repeats end with the long-axis split: same images' score, the 
   // The tracked poses with the limbs' angles split otherwise: the same
   // picture (the model's limbs are round), a high SplitCost.
   const io::PoseTable tracked = io::ReadPoseCsv(dir.File("t/pose.csv"));
-  const AimedMoves aimed(on.model);
   const double turns[] = {25, -8, 20, 8, -22, 7, -18, -6};
-  for (const char* d : {"on", "off"}) {
-    fs::create_directories(dir.File(d));
-    io::PoseCsvWriter w(dir.File(std::string(d) + "/pose.csv"), tracked.dof_names);
-    for (const io::PoseRow& row : tracked.rows) {
-      body::Pose p{row.dof};
-      for (std::size_t i = 0; i < on.refine.split.turns.size(); ++i)
-        if (const auto moved = aimed.Move(p, on.refine.split.turns[i], turns[i])) p = *moved;
-      w.Write(row.frame, row.time, p.dof, row.score);
-    }
-  }
+  std::vector<std::pair<int, double>> moves;
+  for (std::size_t i = 0; i < on.refine.split.turns.size(); ++i) moves.emplace_back(on.refine.split.turns[i], turns[i]);
+  WriteMovedCopies(dir, tracked, on.model, moves);
   RefineRunOptions ro;
   ro.passes = 1;
   ro.smoothness = {0.0};
@@ -234,8 +249,7 @@ TEST_CASE("refine ends with the root search: rows kept only when they score lowe
   test_support::TempDir dir;
   const std::string path = testing::WriteSessionFixture(
       dir.path(), {.frames = 2,
-                   .extra = "[track]\nmax_evaluations = 100\n[[track.round]]\nlevel = 0\nmethod = \"single\"\n"
-                            "step_scale = 0.25\nwhole_body = true\n",
+                   .extra = kShortRound,
                    .output = "montage = false\n",
                    .refine = "repeats = 1\n[refine.root_search]\ngenerations = 30\npopulation = 8\n",
                    .reduced_schedule = false});  // all 57 DoF free: the root's aimed moves apply
@@ -250,17 +264,7 @@ TEST_CASE("refine ends with the root search: rows kept only when they score lowe
   // The pelvis moved off the track's estimate (root_x, root_z and the
   // somersault together), as the refinements leave it.
   const io::PoseTable tracked = io::ReadPoseCsv(dir.File("t/pose.csv"));
-  const AimedMoves aimed(on.model);
-  for (const char* d : {"on", "off"}) {
-    fs::create_directories(dir.File(d));
-    io::PoseCsvWriter w(dir.File(std::string(d) + "/pose.csv"), tracked.dof_names);
-    for (const io::PoseRow& row : tracked.rows) {
-      body::Pose p{row.dof};
-      for (const auto& [dof, delta] : {std::pair<int, double>{0, 0.01}, {2, -0.008}, {3, 3.0}})
-        if (const auto moved = aimed.Move(p, dof, delta)) p = *moved;
-      w.Write(row.frame, row.time, p.dof, row.score);
-    }
-  }
+  WriteMovedCopies(dir, tracked, on.model, {{0, 0.01}, {2, -0.008}, {3, 3.0}});
   RefineRunOptions ro;
   ro.passes = 1;
   ro.smoothness = {0.0};

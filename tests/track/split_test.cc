@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include "body/kinematics.h"
+#include "analytic_objective.h"
 #include "synthetic_sequence.h"
 
 namespace ellitrack::track {
@@ -16,38 +17,7 @@ const body::BodyModel& Adult() { return testing::AdultModel(); }
 
 int Dof(const std::string& name) { return body::FindDof(Adult(), name); }
 
-// What the images of a body with round limbs fix: every joint centre, and
-// the world orientation of every segment but the `round` ones (their turn
-// about their own axis is invisible). Zero at `target`'s world pose.
-class WorldPose final : public Objective {
- public:
-  WorldPose(const body::Pose& target, std::set<std::string> round)
-      : Objective(Adult()), target_(body::SegmentTransforms(Adult(), target)),
-        centres_(body::JointCentres(Adult(), target)), round_(std::move(round)) {}
-
- protected:
-  std::vector<double> DoEvaluate(std::span<const body::Pose> poses, std::uint64_t, int, const body::Pose*) override {
-    std::vector<double> out;
-    for (const body::Pose& p : poses) {
-      const std::vector<Rigid3> t = body::SegmentTransforms(model(), p);
-      const std::vector<glm::dvec3> c = body::JointCentres(model(), p);
-      double f = 0;
-      for (std::size_t j = 0; j < c.size(); ++j) f += 1e6 * glm::dot(c[j] - centres_[j], c[j] - centres_[j]);  // 1 per mm^2
-      for (std::size_t s = 0; s < t.size(); ++s) {
-        if (round_.count(model().segments[s].name)) continue;
-        const glm::dmat3 d = t[s].rotation - target_[s].rotation;
-        for (int i = 0; i < 3; ++i) f += 1e4 * glm::dot(d[i], d[i]);
-      }
-      out.push_back(f);
-    }
-    return out;
-  }
-
- private:
-  std::vector<Rigid3> target_;
-  std::vector<glm::dvec3> centres_;
-  std::set<std::string> round_;
-};
+using testing::WorldPose;
 
 const std::set<std::string> kRoundLimbs = {"l_upper_arm", "r_upper_arm", "l_forearm", "r_forearm",
                                            "l_thigh",     "r_thigh",     "l_shank",   "r_shank"};
@@ -89,7 +59,7 @@ TEST_CASE("split: the same world pose, the hinges' angles brought back to 0") {
   const LongAxisSplit split = DefaultSplit(Adult());
   const body::Pose truth = HingedPose();
   const body::Pose scrambled = Scrambled(truth, split);
-  WorldPose objective(truth, kRoundLimbs);
+  WorldPose objective(Adult(), truth, kRoundLimbs);
   const body::Pose both[] = {truth, scrambled};
   const std::vector<double> f = objective.Evaluate(both, 0, 0);
   REQUIRE(f[1] < 1e-6);  // the turns are invisible to this objective
@@ -116,7 +86,7 @@ TEST_CASE("split: no turn the images see, no turn of a held DoF or over a held j
   // The left upper arm is seen (not round): its turn would cost far more than the tolerance.
   std::set<std::string> round = kRoundLimbs;
   round.erase("l_upper_arm");
-  WorldPose seen(scrambled, round);  // the scrambled pose is the images' truth here
+  WorldPose seen(Adult(), scrambled, round);  // the scrambled pose is the images' truth here
   const SplitResult r = SplitLongAxis(seen, Adult(), split, all_free, scrambled, 0.0, 0);
   CHECK(r.pose.dof[Dof("l_shoulder_rotation")] == scrambled.dof[Dof("l_shoulder_rotation")]);
   CHECK(r.pose.dof[Dof("r_shoulder_rotation")] == Approx(truth.dof[Dof("r_shoulder_rotation")]).margin(0.5));
@@ -126,7 +96,7 @@ TEST_CASE("split: no turn the images see, no turn of a held DoF or over a held j
   std::vector<bool> free = all_free;
   free[static_cast<std::size_t>(Dof("r_shoulder_rotation"))] = false;
   free[static_cast<std::size_t>(Dof("l_elbow_flexion"))] = false;
-  WorldPose blind(truth, kRoundLimbs);
+  WorldPose blind(Adult(), truth, kRoundLimbs);
   const SplitResult h = SplitLongAxis(blind, Adult(), split, free, scrambled, 0.0, 0);
   CHECK(h.pose.dof[Dof("r_shoulder_rotation")] == scrambled.dof[Dof("r_shoulder_rotation")]);
   CHECK(h.pose.dof[Dof("l_shoulder_rotation")] == scrambled.dof[Dof("l_shoulder_rotation")]);
