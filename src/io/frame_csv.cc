@@ -221,7 +221,7 @@ FrameTable ReadFrameCsv(const std::string& path) {
   return std::move(parsed.table);
 }
 
-ResumePoint PrepareFrameCsvResume(const std::string& path, const std::vector<CsvColumn>& columns,
+ResumePoint InspectFrameCsvResume(const std::string& path, const std::vector<CsvColumn>& columns,
                                   std::optional<int> keep_through) {
   ResumePoint point;
   std::error_code ec;
@@ -233,8 +233,7 @@ ResumePoint PrepareFrameCsvResume(const std::string& path, const std::vector<Csv
     if (header.compare(0, content.size(), content) != 0)
       throw InputError(path, "line 1", "not a frame table for these columns (no complete header)");
     point.dropped_partial_line = !content.empty();
-    std::filesystem::resize_file(path, 0, ec);
-    if (ec) throw InputError(path, "", "cannot truncate: " + ec.message());
+    point.cut_to = 0;
     return point;
   }
   Parsed parsed = Parse(path, content);
@@ -260,10 +259,21 @@ ResumePoint PrepareFrameCsvResume(const std::string& path, const std::vector<Csv
   parsed.table.rows.resize(keep);
   point.table = std::move(parsed.table);
   if (keep > 0) point.last_frame = point.table.rows.back().frame;
-  if (end != content.size()) {
-    std::filesystem::resize_file(path, end, ec);
-    if (ec) throw InputError(path, "", "cannot truncate: " + ec.message());
-  }
+  if (end != content.size()) point.cut_to = end;
+  return point;
+}
+
+void CutForResume(const std::string& path, std::optional<std::uintmax_t> cut_to) {
+  if (!cut_to) return;
+  std::error_code ec;
+  std::filesystem::resize_file(path, *cut_to, ec);
+  if (ec) throw InputError(path, "", "cannot truncate: " + ec.message());
+}
+
+ResumePoint PrepareFrameCsvResume(const std::string& path, const std::vector<CsvColumn>& columns,
+                                  std::optional<int> keep_through) {
+  ResumePoint point = InspectFrameCsvResume(path, columns, keep_through);
+  CutForResume(path, point.cut_to);
   return point;
 }
 

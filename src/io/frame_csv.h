@@ -11,6 +11,7 @@
 // an empty field and "nan" (any case) as NaN, and refuses infinities.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -90,6 +91,7 @@ struct ResumePoint {
   std::optional<int> last_frame;  // frame of the last kept row; none if no rows
   bool dropped_partial_line = false;  // a truncated last line was removed
   int dropped_rows = 0;               // complete rows removed (keep_through)
+  std::optional<std::uintmax_t> cut_to;  // bytes the file keeps (none: it stays as it is)
 };
 
 // Prepares `path` for FrameCsvWriter(path, columns, kAppend) after an
@@ -102,5 +104,14 @@ struct ResumePoint {
 // untouched.
 ResumePoint PrepareFrameCsvResume(const std::string& path, const std::vector<CsvColumn>& columns,
                                   std::optional<int> keep_through = std::nullopt);
+
+// The same checks and result without changing the file (`cut_to` says what
+// CutForResume will cut): a resumed run reads and checks all its files
+// before it cuts any of them.
+ResumePoint InspectFrameCsvResume(const std::string& path, const std::vector<CsvColumn>& columns,
+                                  std::optional<int> keep_through = std::nullopt);
+// Cuts `path` to `cut_to` bytes (a ResumePoint's), if any. Throws
+// InputError when it cannot.
+void CutForResume(const std::string& path, std::optional<std::uintmax_t> cut_to);
 
 }  // namespace ellitrack::io

@@ -117,16 +117,16 @@ PoseTable ReadPoseCsv(const std::string& path) { return ToPoseTable(path, ReadFr
 
 JointsTable ReadJointsCsv(const std::string& path) { return ToJointsTable(path, ReadFrameCsv(path)); }
 
-PoseResume PreparePoseCsvResume(const std::string& path, const std::vector<std::string>& dof_names,
+PoseResume InspectPoseCsvResume(const std::string& path, const std::vector<std::string>& dof_names,
                                 std::optional<int> keep_through, int translation_count) {
-  ResumePoint point = PrepareFrameCsvResume(path, PoseCsvColumns(dof_names, translation_count), keep_through);
-  return {ToPoseTable(path, std::move(point.table)), point.last_frame, point.dropped_partial_line};
+  ResumePoint point = InspectFrameCsvResume(path, PoseCsvColumns(dof_names, translation_count), keep_through);
+  return {ToPoseTable(path, std::move(point.table)), point.last_frame, point.dropped_partial_line, point.cut_to};
 }
 
-JointsResume PrepareJointsCsvResume(const std::string& path, const std::vector<std::string>& joint_names,
+JointsResume InspectJointsCsvResume(const std::string& path, const std::vector<std::string>& joint_names,
                                     std::optional<int> keep_through) {
-  ResumePoint point = PrepareFrameCsvResume(path, JointsCsvColumns(joint_names), keep_through);
-  return {ToJointsTable(path, point.table), point.last_frame, point.dropped_partial_line};
+  ResumePoint point = InspectFrameCsvResume(path, JointsCsvColumns(joint_names), keep_through);
+  return {ToJointsTable(path, point.table), point.last_frame, point.dropped_partial_line, point.cut_to};
 }
 
 }  // namespace ellitrack::io

@@ -89,21 +89,24 @@ void RequireDofColumns(const std::string& path, const std::vector<std::string>& 
 // Reads joints.csv: value columns must come in <name>_x, _y, _z triples.
 JointsTable ReadJointsCsv(const std::string& path);
 
-// PrepareFrameCsvResume for pose.csv / joints.csv with this run's names.
-// Returns the kept rows; `last_frame` as in ResumePoint.
+// InspectFrameCsvResume for pose.csv / joints.csv with this run's names:
+// the rows a resumed run keeps, nothing changed yet (CutForResume(path,
+// cut_to) cuts the file to them); `last_frame` as in ResumePoint.
 struct PoseResume {
   PoseTable table;
   std::optional<int> last_frame;
   bool dropped_partial_line = false;
+  std::optional<std::uintmax_t> cut_to;
 };
-PoseResume PreparePoseCsvResume(const std::string& path, const std::vector<std::string>& dof_names,
+PoseResume InspectPoseCsvResume(const std::string& path, const std::vector<std::string>& dof_names,
                                 std::optional<int> keep_through = std::nullopt, int translation_count = 3);
 struct JointsResume {
   JointsTable table;
   std::optional<int> last_frame;
   bool dropped_partial_line = false;
+  std::optional<std::uintmax_t> cut_to;
 };
-JointsResume PrepareJointsCsvResume(const std::string& path, const std::vector<std::string>& joint_names,
+JointsResume InspectJointsCsvResume(const std::string& path, const std::vector<std::string>& joint_names,
                                     std::optional<int> keep_through = std::nullopt);
 
 }  // namespace ellitrack::io

@@ -75,6 +75,11 @@ JournalEntry ParseEntry(const nlohmann::json& j, const std::string& path, std::s
     if (e.pose.size() != dof_count)
       throw InputError(path, where + ": pose",
                        std::to_string(e.pose.size()) + " values, the model has " + std::to_string(dof_count) + " DoF");
+    // The searches never write a non-finite pose; one here would reach the
+    // files before the kinematics refused it.
+    for (std::size_t d = 0; d < e.pose.size(); ++d)
+      if (!std::isfinite(e.pose[d]))
+        throw InputError(path, where + ": pose[" + std::to_string(d) + "]", "not a finite number");
     return e;
   } catch (const nlohmann::json::exception& ex) {
     throw InputError(path, where, std::string("malformed journal entry (") + ex.what() + ")");

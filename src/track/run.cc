@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -109,20 +111,43 @@ nlohmann::json FrameExtra(const FrameResult& r) {
 }
 
 
-// Where a resumed run starts: the last complete frame of pose.csv and
-// joints.csv (trimmed to agree) and the last two poses as written.
+// Where a resumed run starts: the frames pose.csv and joints.csv both hold
+// (their longest common run of frames from the first; later rows dropped),
+// the last two poses as written, and summary.json (if any) loaded up to
+// there. Every file is read and checked before any is cut, so a malformed
+// one leaves them all as they were.
 struct ResumeState {
   std::optional<int> last_frame;
   std::vector<body::Pose> history;
+  std::optional<io::SummaryJson> summary;
 };
 
-ResumeState PrepareResume(const std::string& pose_path, const std::string& joints_path,
-                          const body::BodyModel& model) {
-  const std::vector<std::string> dofs = body::DofNames(model), joints = body::PointNames(model);
-  io::PoseResume pose = io::PreparePoseCsvResume(pose_path, dofs);
-  const io::JointsResume jr = io::PrepareJointsCsvResume(joints_path, joints, pose.last_frame);
-  if (jr.last_frame != pose.last_frame) pose = io::PreparePoseCsvResume(pose_path, dofs, jr.last_frame.value_or(-1));
+ResumeState PrepareResume(const Session& s, const std::string& out, const std::function<void(const std::string&)>& warn) {
+  const std::vector<std::string> dofs = body::DofNames(s.model), joints = body::PointNames(s.model);
+  const std::string pose_path = (fs::path(out) / "pose.csv").string();
+  const std::string joints_path = (fs::path(out) / "joints.csv").string();
+  const std::string sensitivity_path = (fs::path(out) / "sensitivity.csv").string();
+  const std::string summary_path = (fs::path(out) / "summary.json").string();
+  io::PoseResume pose = io::InspectPoseCsvResume(pose_path, dofs);
+  io::JointsResume jr = io::InspectJointsCsvResume(joints_path, joints);
+  std::size_t common = 0;
+  while (common < pose.table.rows.size() && common < jr.table.rows.size() &&
+         pose.table.rows[common].frame == jr.table.rows[common].frame)
+    ++common;
+  // Frames ascend in both files (checked), so this keeps exactly the common run.
+  const int keep = common > 0 ? pose.table.rows[common - 1].frame : std::numeric_limits<int>::min();
+  pose = io::InspectPoseCsvResume(pose_path, dofs, keep);
+  jr = io::InspectJointsCsvResume(joints_path, joints, keep);
+  std::optional<io::ResumePoint> sensitivity;
+  if (s.output.sensitivity && fs::exists(sensitivity_path))
+    sensitivity = io::InspectFrameCsvResume(sensitivity_path, SensitivityColumns(s.model), keep);
+  else if (s.output.sensitivity && pose.last_frame && warn)
+    warn(sensitivity_path + ": missing; its rows start at the resumed frame " + std::to_string(*pose.last_frame + 1));
   ResumeState state;
+  if (fs::exists(summary_path)) state.summary = io::SummaryJson::Load(summary_path, keep);
+  io::CutForResume(pose_path, pose.cut_to);  // all read and checked: now cut
+  io::CutForResume(joints_path, jr.cut_to);
+  if (sensitivity) io::CutForResume(sensitivity_path, sensitivity->cut_to);
   state.last_frame = pose.last_frame;
   const auto& rows = pose.table.rows;
   for (std::size_t i = rows.size() > 2 ? rows.size() - 2 : 0; i < rows.size(); ++i)
@@ -192,6 +217,9 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
   Warn(options.warn, in.warnings());
   const io::FrameRange range = options.frames.empty() ? Range(s.frames, in.frame_count(), s.file, "frames")
                                                       : Range(options.frames, in.frame_count(), "--frames", "");
+  // Checked with the other keys, before any output is touched.
+  std::optional<io::FrameRange> images;
+  if (!s.output.images.empty()) images = Range(s.output.images, in.frame_count(), s.file, "output.images");
   const std::string out = options.out_dir.empty() ? s.output.folder : options.out_dir;
   CreateFolder(out, options.out_dir.empty() ? "output.folder of " + s.file : "--out");
   const std::string pose_path = (fs::path(out) / "pose.csv").string();
@@ -199,7 +227,7 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
   const std::string summary_path = (fs::path(out) / "summary.json").string();
 
   ResumeState resume;
-  if (options.resume) resume = PrepareResume(pose_path, joints_path, s.model);
+  if (options.resume) resume = PrepareResume(s, out, options.warn);
   int first = range.begin;
   if (resume.last_frame) {
     if (*resume.last_frame + 1 < range.begin)
@@ -220,22 +248,11 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
   io::PoseCsvWriter pose_csv(pose_path, body::DofNames(s.model), mode);
   io::JointsCsvWriter joints_csv(joints_path, body::PointNames(s.model), mode);
   std::optional<io::FrameCsvWriter> sensitivity_csv;
-  if (s.output.sensitivity) {
-    const std::string path = (fs::path(out) / "sensitivity.csv").string();
-    const std::vector<io::CsvColumn> columns = SensitivityColumns(s.model);
-    if (options.resume && fs::exists(path))
-      io::PrepareFrameCsvResume(path, columns, resume.last_frame.value_or(-1));
-    else if (options.resume && resume.last_frame && options.warn)
-      options.warn(path + ": missing; its rows start at the resumed frame " + std::to_string(*resume.last_frame + 1));
-    sensitivity_csv.emplace(path, columns, mode);
-  }
-  io::SummaryJson json = options.resume && fs::exists(summary_path)
-                             ? io::SummaryJson::Load(summary_path, resume.last_frame.value_or(-1))
-                             : io::SummaryJson(summary_path);
+  if (s.output.sensitivity)
+    sensitivity_csv.emplace((fs::path(out) / "sensitivity.csv").string(), SensitivityColumns(s.model), mode);
+  io::SummaryJson json = resume.summary ? std::move(*resume.summary) : io::SummaryJson(summary_path);
   json.SetSettings(Settings(s, in, range));
   json.SetDevice(summary.device);
-  std::optional<io::FrameRange> images;
-  if (!s.output.images.empty()) images = Range(s.output.images, in.frame_count(), s.file, "output.images");
   ImageOutputs image_out(s, in, out, images, first, resume.last_frame.has_value());
 
   // One TrackSequence call per frame, the history being the poses as written

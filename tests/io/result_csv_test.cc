@@ -83,17 +83,19 @@ TEST_CASE("pose.csv resume after a crash mid-row") {
   }
   const std::string text = testing::ReadText(p);
   testing::WriteText(p, text.substr(0, text.size() - 7));
-  const PoseResume r = PreparePoseCsvResume(p, kDof);
+  const PoseResume r = InspectPoseCsvResume(p, kDof);
   CHECK(r.dropped_partial_line);
   CHECK(r.last_frame == 2);
   CHECK(r.table.rows.back().dof[0] == 1.02469);
+  CHECK(testing::ReadText(p) == text.substr(0, text.size() - 7));  // inspected, not cut
+  CutForResume(p, r.cut_to);
   {
     PoseCsvWriter w(p, kDof, FrameCsvWriter::Mode::kAppend);
     w.Write(3, 3 / 50.0, Pose(3), 1.0);
   }
   CHECK(testing::ReadText(p) == text);
   // Another body model (other DoF names) cannot resume this file.
-  CHECK_THROWS_WITH(PreparePoseCsvResume(p, {"a", "b"}), Catch::Contains("header does not match"));
+  CHECK_THROWS_WITH(InspectPoseCsvResume(p, {"a", "b"}), Catch::Contains("header does not match"));
 }
 
 TEST_CASE("joints.csv round trip, NaN and resume") {
@@ -113,8 +115,10 @@ TEST_CASE("joints.csv round trip, NaN and resume") {
   CHECK(table.rows[0].frame == 10);
   CHECK(table.rows[0].centres[1].x == 1.23457);
   CHECK(std::isnan(table.rows[1].centres[1].x));
-  const JointsResume r = PrepareJointsCsvResume(p, names, 10);
+  const JointsResume r = InspectJointsCsvResume(p, names, 10);
   CHECK(r.last_frame == 10);
+  CHECK(ReadJointsCsv(p).rows.size() == 2);  // inspected, not cut
+  CutForResume(p, r.cut_to);
   CHECK(ReadJointsCsv(p).rows.size() == 1);
   testing::WriteText(p, "frame,time,a_x,a_y,b_z\n");
   CHECK_THROWS_WITH(ReadJointsCsv(p), p + ": line 1 column 5: 'b_z' is not '<joint>_z'");

@@ -140,10 +140,11 @@ TEST_CASE("refine: every frame searched again, kept only when it scores better, 
   RefineRunOptions stopped = ro;
   stopped.stop = &stop;
   stopped.progress = [&](const RefineProgress& p) { stop = p.done == 1; };
+  const std::string earlier = ReadFile(three + "/refined/pose.csv");
   const RefineSummary early = RunRefine(s, stopped);
   CHECK(early.interrupted);
   CHECK(early.passes == 0);
-  CHECK_FALSE(fs::exists(three + "/refined/pose.csv"));  // the earlier run's files are gone, none written
+  CHECK(ReadFile(three + "/refined/pose.csv") == earlier);  // none written: the earlier run's files stay
   stop = false;
   stopped.progress = [&](const RefineProgress& p) { stop = p.done == 3; };
   const RefineSummary late = RunRefine(s, stopped);
@@ -575,6 +576,18 @@ TEST_CASE("refine --resume: an interrupted run continues from its journal and en
     again.resume = true;
     CHECK_THROWS_WITH(RunRefine(s, again),
                       Catch::Matchers::Contains("journal.jsonl: line 2") && Catch::Matchers::Contains("malformed"));
+  }
+  SECTION("a non-finite pose value is refused, naming its line and index, before any file is rewritten") {
+    const std::string before = ReadFile(cut + "/refined/pose.csv");
+    std::string text = ReadFile(journal);
+    const std::size_t pose = text.find("\"pose\":[", text.find('\n')) + 8;  // the first entry's first value
+    text.replace(pose, text.find(',', pose) - pose, "\"nan\"");
+    { std::ofstream(journal, std::ios::trunc) << text; }
+    RefineRunOptions again = ro;
+    again.resume = true;
+    CHECK_THROWS_WITH(RunRefine(s, again), Catch::Matchers::Contains("journal.jsonl: line 2: pose[0]") &&
+                                               Catch::Matchers::Contains("not a finite number"));
+    CHECK(ReadFile(cut + "/refined/pose.csv") == before);
   }
   SECTION("entries out of order are refused, naming the line") {
     std::string text = ReadFile(journal);

@@ -115,6 +115,30 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
     // Nothing left to do.
     CHECK(Run(s, part, "0:2", true).frames == 0);
   }
+  SECTION("resuming files that disagree: both cut to the frames they share, the rest tracked again") {
+    const std::string part = dir.File("part");
+    fs::create_directories(part);
+    for (const char* name : {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json"})
+      fs::copy_file(full + "/" + name, part + "/" + name);
+    const std::string header = ReadAll(full + "/pose.csv").substr(0, ReadAll(full + "/pose.csv").find('\n') + 1);
+    std::ofstream(part + "/pose.csv", std::ios::trunc) << header;  // no rows, joints.csv both
+    const RunSummary resumed = Run(s, part, "0:2", true);
+    CHECK(resumed.first_frame == 0);
+    CHECK(ReadAll(part + "/pose.csv") == ReadAll(full + "/pose.csv"));
+    CHECK(ReadAll(part + "/joints.csv") == ReadAll(full + "/joints.csv"));
+    CHECK(ReadAll(part + "/sensitivity.csv") == ReadAll(full + "/sensitivity.csv"));
+  }
+  SECTION("a malformed file to resume is refused before any file is cut") {
+    const std::string part = dir.File("part");
+    fs::create_directories(part);
+    for (const char* name : {"pose.csv", "joints.csv", "sensitivity.csv"}) fs::copy_file(full + "/" + name, part + "/" + name);
+    const std::string pose = ReadAll(full + "/pose.csv");
+    std::ofstream(part + "/pose.csv", std::ios::trunc) << pose.substr(0, pose.rfind('\n', pose.size() - 2) + 1);
+    std::ofstream(part + "/summary.json") << "{garbage";
+    CHECK_THROWS_WITH(Run(s, part, "0:2", true), Catch::Matchers::Contains("summary.json"));
+    CHECK(ReadAll(part + "/joints.csv") == ReadAll(full + "/joints.csv"));
+    CHECK(ReadAll(part + "/sensitivity.csv") == ReadAll(full + "/sensitivity.csv"));
+  }
   SECTION("output.sensitivity = false: no sensitivity.csv, the same track") {
     Session plain = s;
     plain.output.sensitivity = false;
@@ -169,11 +193,15 @@ TEST_CASE("run errors: a missing frame, an unreadable frame, a resume gap") {
   test_support::TempDir dir;
   const std::string path = testing::WriteSessionFixture(dir.path(), {.frames = 3});
   const Session s = LoadSession(path, kDefaultModel);
-  SECTION("a range beyond the frames") {
+  SECTION("a range beyond the frames, before any output is touched") {
+    CHECK(Run(s, dir.File("o"), "0:1").frames == 1);
+    const std::string before = ReadAll(dir.File("o/pose.csv"));
     CHECK_THROWS_WITH(Run(s, dir.File("o"), "0:5"), Contains("--frames: ") && Contains("0:5"));
     Session bad = s;
     bad.output.images = "2:9";
     CHECK_THROWS_WITH(Run(bad, dir.File("o"), ""), Contains("session.toml: output.images: ") && Contains("2:9"));
+    CHECK_THROWS_WITH(Run(bad, dir.File("o"), "", true), Contains("output.images"));
+    CHECK(ReadAll(dir.File("o/pose.csv")) == before);
   }
   SECTION("an unreadable frame names the file and the frame") {
     testing::WriteText(dir.File("side/0001.png"), "not a png");
