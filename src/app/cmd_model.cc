@@ -5,7 +5,9 @@
 // (README, "The body model"). --preview draws the pose (zero pose plus the
 // --set values, degrees / metres) from the front (+x) and the left (+y) with
 // the engine's renderer (its CPU twin, pixel-identical to the GPU up to rounding).
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
@@ -97,6 +99,14 @@ void AddModelCommand(CLI::App& app) {
       if (dof < 0 || end == kv.c_str() + eq + 1 || *end != '\0' || !std::isfinite(value))
         throw InvalidArgument("--set " + kv + ": expected DOF=VALUE with a DoF name of the model and a number");
       pose.dof[static_cast<std::size_t>(dof)] = value;
+    }
+    if (const std::vector<std::string> out = body::LimitViolations(m.model, pose); !out.empty())
+      throw InvalidArgument("--set: " + out.front() + " is outside the model's limits (ellitrack model shows them)");
+    if (!opt->preview.empty()) {  // checked before anything is printed or written
+      std::string ext = std::filesystem::path(opt->preview).extension().string();
+      for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (ext != ".png") throw InputError(opt->preview, "--preview", "must name a .png file");
+      if (std::filesystem::is_directory(opt->preview)) throw InputError(opt->preview, "--preview", "is a folder");
     }
     if (opt->json) {
       std::cout << body::SummaryJson(m.model, m.warnings) << "\n";

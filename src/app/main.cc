@@ -20,6 +20,15 @@ int main(int argc, char** argv) {
   ellitrack::app::AddCompareCommand(app);
   ellitrack::app::AddSynthCommand(app);
   ellitrack::app::AddDemoCommand(app);
+  // An unknown command is named (CLI11 would only say that one is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->check_name(argv[1]);
+    if (!known) {
+      std::fprintf(stderr, "ellitrack: error: unknown command '%s' (see --help)\n", argv[1]);
+      return 1;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

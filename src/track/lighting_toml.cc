@@ -3,6 +3,8 @@
 #include <charconv>
 #include <cstdio>
 
+#include "engine/batch_prep.h"  // kMaxLights
+
 namespace ellitrack::track {
 
 bool ParseLighting(const Fields& f, engine::Lighting& lighting) {
@@ -10,6 +12,9 @@ bool ParseLighting(const Fields& f, engine::Lighting& lighting) {
   lighting.ambient = f.NonNegative("ambient", lighting.ambient);
   const toml::array* lights = f.Tables("light");
   if (!lights) return false;
+  if (lights->size() > engine::kMaxLights)
+    f.Fail("light", std::to_string(lights->size()) + " lights; the engine draws at most " +
+                        std::to_string(engine::kMaxLights));
   for (std::size_t i = 0; i < lights->size(); ++i) {
     const Fields l(*lights->get(i)->as_table(), f.file(), f.Key("light[" + std::to_string(i) + "]"));
     l.CheckKeys({"position", "direction", "cone_half_angle", "penumbra", "intensity"});

@@ -92,6 +92,7 @@ struct SourceRows {
 SourceRows ReadSourceRows(const Session& s, const std::string& source, int frame_count) {
   const io::PoseTable table = io::ReadPoseCsv(source);
   io::RequireDofColumns(source, table.dof_names, body::DofNames(s.model));
+  if (table.rows.empty()) throw InputError(source, "line 2", "no rows: nothing to refine (track the session first)");
   SourceRows out;
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
     const io::PoseRow& row = table.rows[i];

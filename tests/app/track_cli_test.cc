@@ -159,6 +159,22 @@ TEST_CASE("ellitrack track fails with one line and exit code 1") {
                         "--stature: value nan is not a finite number in 0.3 .. 3");
     CHECK_FALSE(std::filesystem::exists(dir.File("m.toml")));
   }
+  SECTION("bad values of the other commands: one line naming the option, nothing written") {
+    const std::string model = std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml";
+    RequireOneLineError(Run(dir, "model " + model + " --preview " + dir.File("p.txt")), "--preview: must name a .png file");
+    RequireOneLineError(Run(dir, "model " + model + " --preview " + dir.File("p.png") + " --set l_knee_flexion=1000"),
+                        "--set: l_knee_flexion is outside the model's limits");
+    CHECK_FALSE(fs::exists(dir.File("p.png")));
+    RequireOneLineError(Run(dir, "bench --width -5 --no-cpu"), "--width");
+    RequireOneLineError(Run(dir, "bench --seconds nan --no-cpu"), "--seconds");
+    RequireOneLineError(Run(dir, "frobnicate " + session), "unknown command 'frobnicate'");
+    const body::BodyModel& m = track::testing::AdultModel();
+    fs::create_directories(dir.File("empty_track"));
+    io::PoseCsvWriter(dir.File("empty_track/pose.csv"), body::DofNames(m));
+    RequireOneLineError(Run(dir, "refine " + session + " --out " + dir.File("empty_track")),
+                        "empty_track/pose.csv: line 2: no rows");
+    CHECK_FALSE(fs::exists(dir.File("empty_track/refined")));
+  }
   SECTION("an unexpected argument is a usage error: one line, exit 1") {
     RequireOneLineError(Run(dir, "track " + session + " extra.toml"), "not expected: extra.toml (see --help)");
   }

@@ -201,6 +201,11 @@ TEST_CASE("session errors are one line naming the file and the key") {
   CHECK_THAT(ParseError(kMinimal + "[lighting]\n[[lighting.light]]\nposition = [1, 2, 3]\ncone_half_angle = 30\n"
                                    "penumbra = 40\n"),
              Contains("session.toml: lighting.light[0].penumbra: must not exceed cone_half_angle (30 degrees)"));
+  {
+    std::string nine = kMinimal + "[lighting]\n";
+    for (int i = 0; i < 9; ++i) nine += "[[lighting.light]]\nposition = [1, 2, 3]\n";
+    CHECK_THAT(ParseError(nine), Contains("session.toml: lighting.light: 9 lights; the engine draws at most 8"));
+  }
   CHECK_THAT(ParseError(kMinimal + "[score]\nbackground = true\n"),
              Contains("score.background: true needs a background for every camera"));
   CHECK_THAT(ParseError(kMinimal + "[track]\nfixed = [\"l_shoulda\"]\n"), Contains("track.fixed"));
