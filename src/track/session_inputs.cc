@@ -1,11 +1,13 @@
 #include "track/session_inputs.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 
 #include <opencv2/imgproc.hpp>
 
 #include "body/ik.h"
+#include "body/kinematics.h"
 #include "camera/calibration_io.h"
 #include "camera/points_csv.h"
 #include "camera/triangulate.h"
@@ -101,6 +103,10 @@ SessionInputs::SessionInputs(const Session& s) {
     const io::FrameSource& src = *sources_[i];
     cameras_.push_back(FitToFrames(matched[i], src, warnings_));
     views_.push_back(ViewOf(cameras_.back()));
+    if (!camera::DistortionMonotonic(cameras_.back()))
+      warnings_.push_back(s.calibration + ": " + cameras_.back().name +
+                          ".distortions: the radial distortion folds the image back on itself before its corners "
+                          "(an over-fitted calibration): pixels near the edges are undistorted wrongly");
     cv::Mat mx, my;
     if (cameras_.back().HasDistortion()) {
       camera::UndistortionMaps maps = camera::MakeUndistortionMaps(cameras_.back());
@@ -212,6 +218,22 @@ body::Pose InitialPose(const Session& session, const camera::CameraSet& cameras)
   const std::vector<std::string> bad = body::LimitViolations(session.model, pose);
   if (!bad.empty()) {
     throw InputError(session.file, "initial", "initial pose outside the limits: " + CommaList(bad));
+  }
+  // A calibration in other units (mm for m), or a start pose of another
+  // set-up, puts the body outside every image: the search would then chase
+  // nothing and write garbage.
+  const std::vector<glm::dvec3> centres = body::JointCentres(session.model, pose);
+  bool seen = false;
+  for (const camera::Camera& c : cameras)
+    for (const glm::dvec3& x : centres)
+      if (const auto p = camera::Project(c, x))
+        seen = seen || (p->x >= -0.5 && p->y >= -0.5 && p->x <= c.width - 0.5 && p->y <= c.height - 0.5);
+  if (!seen) {
+    char root[96];
+    std::snprintf(root, sizeof root, "%.3f, %.3f, %.3f", pose.dof[0], pose.dof[1], pose.dof[2]);
+    throw InputError(session.file, "initial",
+                     "the initial pose (root at " + std::string(root) + " m) is in no camera's image: check that the "
+                     "calibration " + session.calibration + " is in metres and belongs to these images");
   }
   return pose;
 }

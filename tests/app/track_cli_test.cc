@@ -123,6 +123,14 @@ TEST_CASE("ellitrack track fails with one line and exit code 1") {
     io::PoseCsvWriter(dir.File("start.csv"), body::DofNames(model)).Write(0, 0.0, bad.dof, 0.0);
     RequireOneLineError(Run(dir, "track " + session), "initial pose outside the limits: r_elbow_flexion");
   }
+  SECTION("an initial pose no camera sees (a calibration in other units, another set-up)") {
+    const body::BodyModel& model = track::testing::AdultModel();
+    body::Pose far = track::testing::PerturbedStart(model);
+    far.dof[0] += 90.0;  // 90 m along x: within the root's limits, outside every image
+    io::PoseCsvWriter(dir.File("start.csv"), body::DofNames(model)).Write(0, 0.0, far.dof, 0.0);
+    RequireOneLineError(Run(dir, "track " + session), "is in no camera's image: check that the calibration");
+    CHECK_FALSE(fs::exists(dir.File("out/pose.csv")));
+  }
   SECTION("a file where the output folder should be") {
     track::testing::WriteText(dir.File("afile"), "x");
     RequireOneLineError(Run(dir, "track " + session + " --out " + dir.File("afile")),

@@ -328,6 +328,14 @@ TEST_CASE("inputs: cameras by name or position, count mismatch and size checks")
     CHECK(in.views()[0].height == 72);
     CHECK(in.views()[0].cy == cams[0].cy);
   }
+  SECTION("a radial distortion that folds the image is accepted with a warning naming the camera") {
+    camera::CameraSet cams = camera::ReadCalibToml(dir.File("Calib.toml"));
+    cams[1].distortion[0] = -50.0;  // r (1 + k1 r^2) turns back well inside the image
+    camera::WriteCalibToml(dir.File("Calib.toml"), cams);
+    SessionInputs in(LoadSession(path, kDefaultModel));
+    REQUIRE(in.warnings().size() == 1);
+    CHECK_THAT(in.warnings()[0], Contains("Calib.toml: side.distortions: the radial distortion folds the image"));
+  }
   SECTION("other size mismatches are refused") {
     camera::CameraSet cams = camera::ReadCalibToml(dir.File("Calib.toml"));
     cams[1].width -= 2;
