@@ -89,6 +89,11 @@ SynthResult WriteSynthSequence(const Scene& scene, const body::BodyModel& model,
   }
   const std::string& dir = options.out_dir;
   const camera::CameraSet cameras = SceneCameras(scene);
+  try {  // before any folder is made: the scene (and --scale) is at fault, not a file yet to be written
+    camera::ValidateSet(cameras, "Calib.toml");
+  } catch (const InputError& e) {
+    throw InputError(scene.file, "camera", std::string("makes an unusable calibration (") + e.what() + ")");
+  }
   const std::vector<engine::View> views = SceneViews(scene);
   std::vector<std::string> folders = {"background", "digitised"};
   for (const SceneCamera& c : scene.cameras) folders.push_back(c.name);

@@ -94,5 +94,7 @@ TEST_CASE("Malformed Calib.toml files are one-line errors naming the field") {
   CHECK_THROWS_WITH(ReadCalibToml(with("[ 1681.2, 0.0, 533.0]", "[ 1681.2, 2.0, 533.0]")), Catch::Contains("skew"));
   CHECK_THROWS_WITH(ReadCalibToml(with("fisheye = false", "fisheye = true")), Catch::Contains("fisheye"));
   CHECK_THROWS_WITH(ReadCalibToml(with("[metadata]", "[metadata")), Catch::Contains("c.toml: line 10"));
-  CHECK_THROWS_AS(ReadCalibToml(dir.File("absent.toml")), InputError);
+  CHECK_THROWS_WITH(ReadCalibToml(with("[ 1088.0, 1920.0]", "[ 1e12, 1920.0]")),
+                    Catch::Contains("cam_01.size: must be 1 .. 65536 pixels each"));
+  CHECK_THROWS_WITH(ReadCalibToml(dir.File("absent.toml")), dir.File("absent.toml") + ": no such calibration file");
 }

@@ -92,6 +92,15 @@ TEST_CASE("writer errors") {
   options.frames.assign(1, ':');
   options.digitise_noise_px = -1;
   CHECK_THROWS_AS(WriteSynthSequence(testing::PaperScene(0.125), testing::Adult(), motion, options), InvalidArgument);
+  // Cameras that make no usable calibration (focal length below a pixel):
+  // the scene is named, and nothing is written.
+  options.digitise_noise_px = 0;
+  Scene tiny = testing::PaperScene(0.125);
+  tiny.cameras[0].focal_px = 0.5;
+  CHECK_THROWS_WITH(WriteSynthSequence(tiny, testing::Adult(), motion, options),
+                    Catch::Matchers::Contains(tiny.file + ": camera: makes an unusable calibration") &&
+                        Catch::Matchers::Contains("focal"));
+  CHECK_FALSE(std::filesystem::exists(options.out_dir));
 }
 
 }  // namespace
