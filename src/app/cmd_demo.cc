@@ -254,7 +254,8 @@ void AddDemoCommand(CLI::App& app) {
                   "Motion: half_twisting_somersault, star_jump, piked_somersault (assets/motions) or a pose CSV");
   cmd->add_option("--scene", args->scene, "Scene file (default: assets/scenes/paper.toml)");
   cmd->add_option("--scale", args->scale, "Image size factor (focal lengths scale with it; 1 = 768x576)");
-  cmd->add_option("--frames", args->frames, "Motion rows A:B (default: all)");
+  cmd->add_option("--frames", args->frames, "Motion rows A:B (default: all)")
+      ->check(NonEmpty("A:B"));
   cmd->add_option("--noise", args->noise, "Sensor noise sigma, grey levels of 255 (default 2)");
   cmd->add_option("--blur", args->blur, "Gaussian blur sigma, pixels (default 0.5)");
   cmd->add_option("--passes", args->passes, "Refinement passes (default: the session's refine.passes; 0: none)")

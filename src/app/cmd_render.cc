@@ -28,7 +28,8 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--pose", args->pose, "Pose CSV (frame,time,DoF...,score), e.g. a run's pose.csv")->required();
   cmd->add_option("--out", args->out, "Output folder (<camera>/<frame>_{model,segment,target}.png)")
       ->check(NonEmptyPath())->required();
-  cmd->add_option("--frames", args->frames, "Frame range A:B of the rows to draw (default: all)");
+  cmd->add_option("--frames", args->frames, "Frame range A:B of the rows to draw (default: all)")
+      ->check(NonEmpty("A:B"));
   cmd->add_option("--device", args->device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
   cmd->callback([args] {
     const track::Session session = track::LoadSession(args->session, DefaultModelPath());

@@ -78,7 +78,8 @@ void AddSynthCommand(CLI::App& app) {
   cmd->add_option("--noise", args->noise, "Pixel noise sigma, grey levels of 255 (default 2)");
   cmd->add_option("--blur", args->blur, "Gaussian blur sigma, pixels (default 0.5; 0 = none)");
   cmd->add_option("--seed", args->seed, "Random seed of the pixel noise, the target body's perturbation and the digitising (default 1)");
-  cmd->add_option("--frames", args->frames, "Motion rows A:B to render (default all)");
+  cmd->add_option("--frames", args->frames, "Motion rows A:B to render (default all)")
+      ->check(NonEmpty("A:B"));
   cmd->add_option("--model", args->model, "Body model (default: the installed adult model)");
   cmd->add_option("--scale", args->scale, "Scale of every image size and focal length (default 1; e.g. 0.25 to preview)");
   cmd->add_option("--digitise-noise", args->digitise_noise, "Noise sigma of the digitised joint centres, px (default 1)");

@@ -47,10 +47,12 @@ CLI::Validator FiniteRange(double lo, double hi) {
       "FLOAT in [" + track::ShortestDouble(lo) + ", " + track::ShortestDouble(hi) + "]");
 }
 
-CLI::Validator NonEmptyPath() {
+CLI::Validator NonEmpty(const std::string& type_name) {
   return CLI::Validator(
-      [](std::string& text) { return text.empty() ? std::string("must not be empty") : std::string(); }, "PATH");
+      [](std::string& text) { return text.empty() ? std::string("must not be empty") : std::string(); }, type_name);
 }
+
+CLI::Validator NonEmptyPath() { return NonEmpty("PATH"); }
 
 std::string AssetPath(const std::string& relative) {
   const char* dir = std::getenv("ELLITRACK_ASSET_DIR");
@@ -201,7 +203,8 @@ void AddTrackCommand(CLI::App& app) {
   cmd->add_option("session", args->session, "Session file (TOML), see docs/session.md")->required();
   cmd->add_option("--out", args->run.out_dir, "Output folder (default: the session's output.folder)")
       ->check(NonEmptyPath());
-  cmd->add_option("--frames", args->run.frames, "Frame range A:B (frames A..B-1; default: the session's)");
+  cmd->add_option("--frames", args->run.frames, "Frame range A:B (frames A..B-1; default: the session's)")
+      ->check(NonEmpty("A:B"));
   cmd->add_flag("--resume", args->run.resume, "Continue after the last complete frame of pose.csv");
   cmd->add_option("--device", args->run.device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
   cmd->add_flag("--quiet", args->quiet, "No progress bar, no closing line");

@@ -40,6 +40,8 @@ CLI::Validator FiniteRange(double lo, double hi);
 // CLI11 validator: a non-empty path (`--out ""`, e.g. from an unset shell
 // variable, would otherwise mean "the default folder" and overwrite it).
 CLI::Validator NonEmptyPath();
+// The same for any text option (`--frames ""` would otherwise mean "all").
+CLI::Validator NonEmpty(const std::string& type_name);
 
 // A one-line progress bar on stderr (frames done, fields/s, ETA).
 void PrintProgress(const track::Progress& p);

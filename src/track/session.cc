@@ -35,8 +35,8 @@ void ParseCameras(const Fields& top, Session& s) {
     c.input = Resolve(s.dir, *input);
     c.first_index = f.Integer("first_index").value_or(0);
     if (c.first_index < 0) f.Fail("first_index", "must be >= 0");
-    c.background = Resolve(s.dir, f.String("background").value_or(""));
-    c.digitised = Resolve(s.dir, f.String("digitised").value_or(""));
+    c.background = Resolve(s.dir, f.Path("background"));
+    c.digitised = Resolve(s.dir, f.Path("digitised"));
     for (std::size_t k = 0; k < s.cameras.size(); ++k)  // a name picks the calibration's camera
       if (!c.name.empty() && s.cameras[k].name == c.name)
         f.Fail("name", "camera '" + c.name + "' is already camera[" + std::to_string(k) + "]");
@@ -46,7 +46,7 @@ void ParseCameras(const Fields& top, Session& s) {
 
 void ParseInitial(const Fields& f, Session& s) {
   f.CheckKeys({"pose", "frame"});
-  s.initial.pose_csv = Resolve(s.dir, f.String("pose").value_or(""));
+  s.initial.pose_csv = Resolve(s.dir, f.Path("pose"));
   s.initial.frame = f.Integer("frame");
   if (s.initial.frame && s.initial.pose_csv.empty()) f.Fail("frame", "needs initial.pose");
   if (s.initial.pose_csv.empty()) {
@@ -179,7 +179,8 @@ void ParseRefine(const Fields& f, Session& s) {
 
 void ParseOutput(const Fields& f, Session& s) {
   f.CheckKeys({"folder", "images", "montage", "montage_scale", "sensitivity"});
-  s.output.folder = Resolve(s.dir, f.String("folder").value_or("ellitrack_out"));
+  const std::string folder = f.Path("folder");
+  s.output.folder = Resolve(s.dir, folder.empty() ? "ellitrack_out" : folder);
   s.output.images = f.String("images").value_or("");
   s.output.montage = f.Bool("montage").value_or(true);
   s.output.montage_scale = f.Positive("montage_scale", s.output.montage_scale);
@@ -190,8 +191,8 @@ void ParseOutput(const Fields& f, Session& s) {
 // Model: the `model` key relative to the session, else assets/models/adult.toml
 // next to the session, else `default_model`.
 void LoadBodyModel(const Fields& top, const std::string& default_model, Session& s) {
-  if (const auto m = top.String("model")) {
-    s.model_file = Resolve(s.dir, *m);
+  if (const std::string m = top.Path("model"); !m.empty()) {
+    s.model_file = Resolve(s.dir, m);
     if (!fs::exists(s.model_file)) top.Fail("model", "no such file '" + s.model_file + "'");
   } else {
     const std::string local = Resolve(s.dir, "assets/models/adult.toml");

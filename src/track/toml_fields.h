@@ -58,6 +58,13 @@ class Fields {
     if (!n->is_string()) Fail(key, "expected a string");
     return std::string(**n->as_string());
   }
+  // A file or folder name: absent is "", an empty string is an error (it
+  // would otherwise read as absent, or as the session's own folder).
+  std::string Path(const std::string& key) const {
+    const std::optional<std::string> v = String(key);
+    if (v && v->empty()) Fail(key, "must not be empty (leave the key out instead)");
+    return v.value_or("");
+  }
   std::optional<std::vector<std::string>> Strings(const std::string& key) const {
     const toml::node* n = t_.get(key);
     if (!n) return std::nullopt;

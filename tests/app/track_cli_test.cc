@@ -176,6 +176,7 @@ TEST_CASE("ellitrack track fails with one line and exit code 1") {
     RequireOneLineError(Run(dir, "bench --width -5 --no-cpu"), "--width");
     RequireOneLineError(Run(dir, "bench --seconds nan --no-cpu"), "--seconds");
     RequireOneLineError(Run(dir, "frobnicate " + session), "unknown command 'frobnicate'");
+    RequireOneLineError(Run(dir, "track " + session + " --frames ''"), "--frames: must not be empty");
     const body::BodyModel& m = track::testing::AdultModel();
     fs::create_directories(dir.File("empty_track"));
     io::PoseCsvWriter(dir.File("empty_track/pose.csv"), body::DofNames(m));

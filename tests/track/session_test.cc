@@ -201,6 +201,14 @@ TEST_CASE("session errors are one line naming the file and the key") {
   CHECK_THAT(ParseError(kMinimal + "[lighting]\n[[lighting.light]]\nposition = [1, 2, 3]\ncone_half_angle = 30\n"
                                    "penumbra = 40\n"),
              Contains("session.toml: lighting.light[0].penumbra: must not exceed cone_half_angle (30 degrees)"));
+  // An empty file name is not taken for "absent" (or for the session's folder).
+  CHECK_THAT(ParseError(kMinimal + "[[camera]]\ninput = \"c\"\ndigitised = \"\"\n"),
+             Contains("session.toml: camera[2].digitised: must not be empty"));
+  CHECK_THAT(ParseError(kMinimal + "[[camera]]\ninput = \"c\"\nbackground = \"\"\n"),
+             Contains("session.toml: camera[2].background: must not be empty"));
+  CHECK_THAT(ParseError(kMinimal + "[initial]\npose = \"\"\n"), Contains("session.toml: initial.pose: must not be empty"));
+  CHECK_THAT(ParseError(kMinimal + "[output]\nfolder = \"\"\n"), Contains("session.toml: output.folder: must not be empty"));
+  CHECK_THAT(ParseError(std::string("model = \"\"\n") + kMinimal), Contains("session.toml: model: must not be empty"));
   {
     std::string nine = kMinimal + "[lighting]\n";
     for (int i = 0; i < 9; ++i) nine += "[[lighting.light]]\nposition = [1, 2, 3]\n";
