@@ -147,7 +147,11 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<std::string>& image_paths
     const int flags = options.fix_k3 ? cv::CALIB_FIX_K3 : 0;
     result.rms_px = cv::calibrateCamera(obj, img, size, k, d, rvecs, tvecs, std_intr, std_extr, per_view, flags);
     for (size_t j = 0; j < used_index->size(); ++j) {
-      result.images[(*used_index)[j]].view_rms_px = per_view.at<double>(static_cast<int>(j));
+      ImageReport& rep = result.images[(*used_index)[j]];
+      rep.view_rms_px = per_view.at<double>(static_cast<int>(j));
+      cv::Matx33d r;
+      cv::Rodrigues(rvecs[j], r);
+      rep.tilt_deg = std::acos(std::min(1.0, std::abs(r(2, 2)))) * 180.0 / CV_PI;  // board normal vs optical axis
     }
     Camera& c = result.camera;
     c.name = camera_name;
@@ -176,6 +180,16 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<std::string>& image_paths
     }
   }
   if (dropped) calibrate(&used);
+  // Boards seen only face-on (or turned only in the image plane) leave the
+  // focal length undetermined (Zhang's method needs planes that are not
+  // parallel): the fit then reports any value, often a huge one.
+  double tilt = 0.0;
+  for (size_t i : used) tilt = std::max(tilt, result.images[i].tilt_deg);
+  if (!(tilt >= kMinBoardTiltDeg))
+    throw InputError(image_paths.front(), "images",
+                     "the boards are all nearly face-on to the camera (largest tilt " + Fixed(tilt) +
+                         " degrees), which does not determine the focal length: add views with the board tilted "
+                         "20-45 degrees");
   Validate(result.camera, image_paths.front());
   return result;
 }

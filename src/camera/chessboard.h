@@ -40,6 +40,7 @@ struct ImageReport {
   double edge_width_px = 0.0;  // mean edge rise width (estimateChessboardSharpness), pixels
   double square_px = 0.0;      // mean square side in the image, pixels
   double view_rms_px = 0.0;  // after calibration, for used images
+  double tilt_deg = 0.0;     // after calibration, for used images: the board's normal vs the optical axis
   std::vector<cv::Point2f> corners;
 };
 
@@ -52,8 +53,14 @@ struct IntrinsicsResult {
   std::vector<ImageReport> images;
 };
 
+// CalibrateIntrinsics needs one used view with the board's normal at least
+// this far from the optical axis (degrees): boards seen face-on only do not
+// determine the focal length.
+inline constexpr double kMinBoardTiltDeg = 10.0;
+
 // All images must have the same size. Throws InputError (naming the first
-// image) when fewer than 3 images are usable, listing their reasons.
+// image) when fewer than 3 images are usable, listing their reasons, or when
+// no used view has the board tilted kMinBoardTiltDeg or more.
 IntrinsicsResult CalibrateIntrinsics(const std::vector<std::string>& image_paths, const BoardSpec& board,
                                      const std::string& camera_name, const IntrinsicsOptions& options = {});
 

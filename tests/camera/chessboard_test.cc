@@ -3,9 +3,11 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "camera/qualisys.h"
+#include "common/temp_dir.h"
 #include "core/error.h"
 #include "shared_dir.h"
 
@@ -95,4 +97,25 @@ TEST_CASE("Demo checkerboards of cam01 agree with the Qualisys intrinsics") {
   INFO("radial shift at the image corner: board " << board << " px, QTM as is " << as_is << " px, QTM/64 " << over64);
   CHECK(std::abs(board - as_is) < std::abs(board - over64));
   CHECK(r.camera.distortion[0] < 0.0);
+}
+
+TEST_CASE("Boards seen only face-on do not determine the focal length: refused, not fitted") {
+  // A flat board turned only in the image plane, three times: every view is
+  // the same plane, parallel to the image (Zhang's method needs tilts).
+  ellitrack::test_support::TempDir dir;
+  cv::Mat board(8 * 40 + 80, 5 * 40 + 80, CV_8UC1, cv::Scalar(255));
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 5; ++x)
+      if ((x + y) % 2 == 0) cv::rectangle(board, cv::Rect(40 + 40 * x, 40 + 40 * y, 40, 40), cv::Scalar(0), cv::FILLED);
+  std::vector<std::string> paths;
+  for (double angle : {0.0, 5.0, -7.0}) {
+    cv::Mat placed(480, 640, CV_8UC1, cv::Scalar(255)), turned;
+    board.copyTo(placed(cv::Rect(180, 40, board.cols, board.rows)));
+    cv::warpAffine(placed, turned, cv::getRotationMatrix2D({320.f, 240.f}, angle, 1.0), placed.size(), cv::INTER_LINEAR,
+                   cv::BORDER_CONSTANT, cv::Scalar(255));
+    paths.push_back(dir.File("b" + std::to_string(paths.size()) + ".png"));
+    REQUIRE(cv::imwrite(paths.back(), turned));
+  }
+  CHECK_THROWS_WITH(CalibrateIntrinsics(paths, ParseBoard("4x7", 0.04, "test"), "cam"),
+                    Catch::Contains("b0.png: images: the boards are all nearly face-on"));
 }
