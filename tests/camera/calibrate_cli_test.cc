@@ -134,6 +134,14 @@ TEST_CASE("calibrate fails with one line and a non-zero exit on bad input") {
   CHECK(OneLine(r.err));
   CHECK_THAT(r.err, Catch::Contains("--axis-length: must be a positive length in metres, got 'nan'"));
 
+  r = Run(dir, "intrinsics --dir " + dir.path() + " --corners 4x7 --square 0.06 --name cam --max-blur nan");
+  CHECK(r.code == 1);
+  CHECK(OneLine(r.err));
+  CHECK_THAT(r.err, Catch::Contains("--max-blur: must be in (0, 1]"));
+  r = Run(dir, "intrinsics --dir " + dir.path() + " --corners 4x7 --square 0.06 --name ''");
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Catch::Contains("--name: must not be empty"));
+
   // An unknown camera name names the option it came from.
   WriteScene(dir, 12);
   REQUIRE(Run(dir, "dlt --control " + dir.File("control.csv") + " --camera left=" + dir.File("left.csv") +

@@ -1,6 +1,7 @@
 // ellitrack-calibrate intrinsics: chessboard images -> K and distortion,
 // with a reason for every rejected image; optional comparison with another
 // calibration of the same camera.
+#include <cstdlib>
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -111,11 +112,19 @@ void AddIntrinsicsCommand(CLI::App& app) {
   cmd->add_option("--dir", o->dir, "directory of chessboard images");
   cmd->add_option("--corners", o->corners, "inner corners WxH, e.g. 4x7")->required();
   cmd->add_option("--square", o->square_m, "square side in metres, e.g. 0.06")->required();
-  cmd->add_option("--name", o->name, "camera name")->required();
+  cmd->add_option("--name", o->name, "camera name")->required()->check(CLI::Validator(
+      [](std::string& text) { return text.empty() ? std::string("must not be empty") : std::string(); }, "NAME"));
   cmd->add_option("--out", o->out, "Calib.toml to write (identity pose)");
   cmd->add_option("--compare", o->compare, "another calibration holding the same camera name (any format)");
   cmd->add_option("--max-blur", o->max_blur, "reject images whose edges are wider than this fraction of a square")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& text) {  // CLI::Range lets nan through
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            return end != text.c_str() && *end == '\0' && v > 0 && v <= 1 ? std::string() : std::string("must be in (0, 1]");
+          },
+          "FRACTION"));
   cmd->add_flag("--k3", o->k3, "also estimate k3 (needs many well-spread images)");
   cmd->callback([o] { Run(*o); });
 }
