@@ -1,5 +1,6 @@
 #include "camera/points_csv.h"
 
+#include <cctype>
 #include <fstream>
 #include <map>
 #include <set>
@@ -9,6 +10,14 @@
 
 namespace ellitrack::camera {
 namespace {
+
+// Case-insensitive equality (headers "X" and "x" are the same column).
+bool SameLetters(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+  return true;
+}
 
 // Rows of a `name,<numeric columns...>` file with `columns` numeric values,
 // header skipped; checks names are present and unique.
@@ -24,7 +33,19 @@ std::vector<std::pair<std::string, std::vector<double>>> ReadNamedRows(const std
                        "expected " + std::to_string(columns + 1) + " comma-separated fields, got " +
                            std::to_string(row.fields.size()));
     }
-    if (r == 0 && !LooksNumeric(row.fields[1])) continue;  // header
+    if (r == 0 && !LooksNumeric(row.fields[1])) {  // a header: its value columns must be ours, in order
+      for (size_t c = 0; c < columns; ++c)
+        if (!SameLetters(row.fields[c + 1], what[c]))
+          throw InputError(path, "line 1 column " + std::to_string(c + 2),
+                           "header '" + row.fields[c + 1] + "' where '" + what[c] + "' is expected (columns: name," +
+                               [&] {
+                                 std::string list;
+                                 for (size_t k = 0; k < columns; ++k) list += (k ? "," : "") + what[k];
+                                 return list;
+                               }() +
+                               ")");
+      continue;
+    }
     const std::string& name = row.fields[0];
     if (name.empty()) throw InputError(path, "line " + std::to_string(row.line) + " name", "empty point name");
     if (!seen.insert(name).second) {

@@ -38,6 +38,9 @@ TEST_CASE("Malformed point files give one-line errors naming file and line") {
   CHECK_THROWS_WITH(ReadImagePoints(Write(dir, "d.csv", "a,1,2\na,3,4\n")), Catch::Contains("appears twice"));
   CHECK_THROWS_WITH(ReadControlPoints(Write(dir, "t.csv", "a,1,2,zz\n")), Catch::Contains("not a number: 'zz'"));
   CHECK_THROWS_WITH(ReadControlPoints(Write(dir, "e.csv", "name,X,Y,Z\n")), Catch::Contains("no points"));
+  CHECK_THROWS_WITH(ReadImagePoints(Write(dir, "s.csv", "name,v,u\na,1,2\n")),
+                    Catch::Contains("s.csv: line 1 column 2: header 'v' where 'u' is expected (columns: name,u,v)"));
+  CHECK(ReadControlPoints(Write(dir, "l.csv", "name,x,y,z\na,1,2,3\n")).size() == 1);  // any case
   CHECK_THROWS_AS(ReadControlPoints(dir.File("missing.csv")), InputError);
 }
 
