@@ -173,6 +173,10 @@ void CheckSolid(const std::string& file, const std::string& field, const Solid& 
   if (!(solid.density > 0.0)) {
     throw InputError(file, field + ".density", "density must be positive (kg/m^3)");
   }
+  for (int i = 0; i < 3; ++i)
+    if (!(solid.colour[i] >= 0.0f && solid.colour[i] <= 1.0f))
+      throw InputError(file, field + ".colour", "each component must be in [0, 1] (linear RGB), got " +
+                                                    std::to_string(solid.colour[i]));
 }
 
 void CheckJoint(const std::string& file, const std::string& field, const Joint& joint) {

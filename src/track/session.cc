@@ -225,7 +225,7 @@ Session ParseSession(const std::string& toml_text, const std::string& path, cons
     s.calibration_format = camera::ParseCalibFormat(*fmt, path, "calibration_format");
   s.frames = top.String("frames").value_or(":");
   if (const auto fps = top.Number("fps")) {
-    if (!(*fps > 0)) top.Fail("fps", "must be > 0");
+    if (!(*fps >= 1e-3 && *fps <= 1e6)) top.Fail("fps", "must be 0.001 .. 1e6 frames per second");
     s.fps = *fps;
   }
   if (const auto fields = top.String("fields")) {

@@ -111,6 +111,10 @@ TEST_CASE("Malformed model files give errors naming file and field", "[body][mod
     CHECK_THAT(ErrorOf(Edit(good, "centre = [0,", "centre = [inf,", "name = \"thorax\"")),
                Catch::Contains("segment.thorax.solid") && Catch::Contains("centre") && Catch::Contains("not finite"));
   }
+  SECTION("colours outside [0, 1]") {
+    const std::string t = Edit(good, "colour = [", "colour = [1", "name = \"r_hand\"");
+    CHECK_THAT(ErrorOf(t), Catch::Contains("segment.r_hand.solid.palm.colour") && Catch::Contains("[0, 1]"));
+  }
   SECTION("unknown parent") {
     const std::string t = Edit(good, "parent = \"l_thigh\"", "parent = \"l_thig\"");
     CHECK_THAT(ErrorOf(t), Catch::Contains("segment.l_shank.parent") && Catch::Contains("unknown parent 'l_thig'"));

@@ -187,7 +187,8 @@ TEST_CASE("session errors are one line naming the file and the key") {
   CHECK_THAT(ParseError(kMinimal + "[refine.split]\nrange_deg = 200\n"), Contains("refine.split.range_deg: must be <= 180"));
   CHECK_THAT(ParseError(kMinimal + "[refine.split]\nrange = 20\n"), Contains("refine.split.range: unknown key"));
   CHECK_THAT(ParseError(std::string("fps = \"fast\"\n") + kMinimal), Contains("session.toml: fps: expected a number"));
-  CHECK_THAT(ParseError(std::string("fps = -1\n") + kMinimal), Contains("fps: must be > 0"));
+  CHECK_THAT(ParseError(std::string("fps = -1\n") + kMinimal), Contains("fps: must be 0.001 .. 1e6 frames per second"));
+  CHECK_THAT(ParseError(std::string("fps = 1e308\n") + kMinimal), Contains("fps: must be 0.001 .. 1e6"));
   CHECK_THAT(ParseError(std::string("fields = \"left\"\n") + kMinimal), Contains("fields: must be \"top\" or \"bottom\""));
   CHECK_THAT(ParseError(std::string("calibration_format = \"xml\"\n") + kMinimal), Contains("calibration_format"));
   CHECK_THAT(ParseError(std::string("initial = 3\n") + kMinimal), Contains("initial: expected a table"));
