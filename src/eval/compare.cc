@@ -398,7 +398,13 @@ std::vector<std::string> VaryingSegments(const body::BodyModel& model, const io:
 TableKind DetectTableKind(const std::string& path) {
   const io::FrameTable table = io::ReadFrameCsv(path);
   if (!table.names.empty() && table.names.back() == "score") return TableKind::kPose;
-  io::ReadJointsCsv(path);  // throws for a header that is neither
+  try {
+    io::ReadJointsCsv(path);
+  } catch (const InputError&) {  // say what both kinds need, not only the joints table's rule
+    throw InputError(path, "line 1",
+                     "neither a pose table (its last column is '" + (table.names.empty() ? "" : table.names.back()) +
+                         "', not 'score') nor a joints table (columns in <joint>_x,<joint>_y,<joint>_z triples)");
+  }
   return TableKind::kJoints;
 }
 

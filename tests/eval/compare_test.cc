@@ -189,7 +189,8 @@ TEST_CASE("The file front ends detect the table kind and refuse a mix") {
   CHECK_THROWS_WITH(ComparePoseFiles(dir.File("nope.csv"), dir.File("pose.csv")),
                     Contains("nope.csv") && Contains("cannot open file"));
   std::ofstream(dir.File("bad.csv")) << "frame,time,a,b\n0,0,1,2\n";
-  CHECK_THROWS_WITH(DetectTableKind(dir.File("bad.csv")), Contains("bad.csv: line 1"));
+  CHECK_THROWS_WITH(DetectTableKind(dir.File("bad.csv")),
+                    Contains("bad.csv: line 1: neither a pose table (its last column is 'b', not 'score')"));
 }
 
 const body::BodyModel& Adult() {
