@@ -1,5 +1,6 @@
 #include "io/frame_source.h"
 
+#include <cctype>
 #include <charconv>
 #include <filesystem>
 
@@ -11,6 +12,18 @@ namespace ellitrack::io {
 
 std::string SizeText(cv::Size size) { return std::to_string(size.width) + "x" + std::to_string(size.height); }
 
+namespace {
+// A still-image file name (OpenImageIO's own list also names video formats).
+bool IsStillImage(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* e : {".png", ".jpg", ".jpeg", ".tif", ".tiff", ".exr", ".bmp", ".dpx", ".hdr", ".pfm", ".ppm",
+                        ".pgm", ".pnm", ".webp", ".tga", ".jp2"})
+    if (ext == e) return true;
+  return false;
+}
+}  // namespace
+
 std::unique_ptr<FrameSource> OpenFrameSource(const std::string& spec, const SourceOptions& options) {
   if (spec.empty()) throw InputError("(empty input)", "", "no image sequence or video given");
   std::error_code ec;
@@ -21,6 +34,9 @@ std::unique_ptr<FrameSource> OpenFrameSource(const std::string& spec, const Sour
         ImageSequenceSource::FromPattern(spec, options.first_index, options.frame_count));
   if (spec.find('%') != std::string::npos && !std::filesystem::exists(spec, ec))
     FormatPattern(spec, 0);  // throws: explains what is wrong with the pattern
+  if (IsStillImage(spec) && std::filesystem::is_regular_file(spec, ec))
+    throw InputError(spec, "", "a single image, not a sequence: give its folder, or a printf pattern such as "
+                               "cam1/%04d.png");
   return std::make_unique<VideoSource>(spec);
 }
 

@@ -37,6 +37,7 @@ TEST_CASE("OpenFrameSource picks directory, pattern or video") {
   CHECK_THROWS_WITH(OpenFrameSource(dir.File("seq/%s.png")), Catch::Contains("only %d"));
   CHECK_THROWS_WITH(OpenFrameSource(dir.File("absent.avi")), Catch::Contains("no such video file"));
   CHECK_THROWS_AS(OpenFrameSource(""), InputError);
+  CHECK_THROWS_WITH(OpenFrameSource(dir.File("seq/1.png")), Catch::Contains("1.png: a single image, not a sequence"));
 }
 
 TEST_CASE("frame ranges are half-open A:B") {
