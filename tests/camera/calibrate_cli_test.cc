@@ -72,6 +72,18 @@ TEST_CASE("calibrate dlt writes Calib.toml and DLT CSV and reports residuals") {
   const CameraSet cams = ReadCalibToml(dir.File("Calib.toml"));
   REQUIRE(cams.size() == 2);
   CHECK(glm::length(cams[0].Centre() - truths[0].Centre()) < 0.02);
+  CHECK_THAT(r.out, !Catch::Contains("are the control points in metres"));
+
+  {  // The same control points in millimetres: the cameras come out kilometres away, and it says so.
+    std::vector<ControlPoint> mm = ReadControlPoints(dir.File("control.csv"));
+    for (ControlPoint& p : mm) p.xyz *= 1000.0;
+    WriteControlPoints(dir.File("control_mm.csv"), mm);
+    const Result in_mm = Run(dir, "dlt --control " + dir.File("control_mm.csv") + " --camera left=" +
+                                      dir.File("left.csv") + " --size 1280x720 --out " + dir.File("mm.toml"));
+    INFO(in_mm.out << in_mm.err);
+    CHECK(in_mm.code == 0);
+    CHECK_THAT(in_mm.out, Catch::Contains("CHECK camera left is") && Catch::Contains("are the control points in metres?"));
+  }
 
   // convert the DLT CSV back and check it.
   const Result conv = Run(dir, "convert " + dir.File("dlt.csv") + " " + dir.File("back.toml") +

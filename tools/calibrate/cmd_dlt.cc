@@ -16,6 +16,10 @@
 namespace ellitrack::calibrate {
 namespace {
 
+// Distance from the world origin (metres) beyond which `dlt` asks whether
+// the control points were given in metres (a lab camera is within ~100 m).
+constexpr double kFarCameraM = 1000.0;
+
 struct DltOptions {
   std::string control;
   std::vector<std::string> cameras;       // NAME=points.csv
@@ -68,6 +72,10 @@ void Run(const DltOptions& o) {
       std::cout << (i % 6 == 0 ? "\n   " : "") << " " << r.correspondences.names[i] << " " << Fixed(r.residuals_px[i]);
     }
     std::cout << "\n  rms " << Fixed(r.rms_px) << " px\n";
+    // A camera kilometres away is almost always control points in mm or cm.
+    if (const double d = glm::length(r.camera.Centre()); d > kFarCameraM)
+      std::cout << "  CHECK camera " << in.name << " is " << Fixed(d, 0) << " m from the origin: are the control points "
+                << "in metres?\n";
     // Flag likely mis-digitised or mislabelled points.
     std::vector<double> sorted = r.residuals_px;
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
