@@ -93,7 +93,7 @@ Selection Select(const std::vector<std::string>& tracked_names, const std::vecto
     if (r < 0) throw InputError(reference_file, "line 1", "no " + what + " '" + name + "'");
     const int t = IndexOf(tracked_names, name);
     if (t < 0) throw InputError(tracked_file, "line 1", "no " + what + " '" + name + "'");
-    if (IndexOf(s.names, name) >= 0) throw InvalidArgument(what + " '" + name + "' requested twice");
+    if (IndexOf(s.names, name) >= 0) throw InvalidArgument("--vars: " + what + " '" + name + "' requested twice");
     s.names.push_back(name);
     s.tracked.push_back(t);
     s.reference.push_back(r);

@@ -124,6 +124,8 @@ Parsed Parse(const std::string& path, const std::string& content) {
 }
 
 std::string ReadAll(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "is a folder, not a CSV file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open file");
   std::ostringstream buffer;

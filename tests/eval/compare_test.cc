@@ -183,6 +183,8 @@ TEST_CASE("The file front ends detect the table kind and refuse a mix") {
   CHECK(DetectTableKind(dir.File("pose.csv")) == TableKind::kPose);
   CHECK(DetectTableKind(dir.File("joints.csv")) == TableKind::kJoints);
   CHECK(ComparePoseFiles(dir.File("pose.csv"), dir.File("pose.csv")).variables.at(0).max_error == 0.0);
+  CHECK_THROWS_WITH(ComparePoseFiles(dir.File("pose.csv"), dir.File("pose.csv"), {"root_x", "root_x"}),
+                    Contains("--vars: variable 'root_x' requested twice"));
   CHECK(CompareJointsFiles(dir.File("joints.csv"), dir.File("joints.csv")).joints.at(0).max_mm == 0.0);
   CHECK_THROWS_WITH(ComparePoseFiles(dir.File("pose.csv"), dir.File("joints.csv")),
                     Contains("pose.csv: line 1: a pose table, but '") && Contains("is a joints table"));

@@ -84,6 +84,7 @@ TEST_CASE("malformed tables name file, line and column") {
   testing::WriteText(p, "frame,time,x\n0,0,1\n1,0,");
   CHECK_THROWS_WITH(ReadFrameCsv(p), Catch::Contains("line 3: last line is truncated"));
   CHECK_THROWS_WITH(ReadFrameCsv(dir.File("absent.csv")), dir.File("absent.csv") + ": cannot open file");
+  CHECK_THROWS_WITH(ReadFrameCsv(dir.path()), dir.path() + ": is a folder, not a CSV file");
 }
 
 TEST_CASE("resume drops a truncated last line and appending gives the uninterrupted file") {
