@@ -110,7 +110,8 @@ struct RefineSummary {
 // `ellitrack refine`: the temporal refinement (track/refine.h) of a track's
 // results. Reads DIR/pose.csv (the DoF of the session's model; rows of
 // consecutive frames are neighbours, a gap starts a new run of frames),
-// removes an earlier run's refined files, runs the sweeps
+// moves an earlier run's refined files (with its journal) into
+// DIR/refined/previous/, runs the sweeps
 // (RefineOptions::sweeps) and then the refinements, each repeat of them
 // (RefineOptions::repeats) ended by the long-axis split of the rows written
 // (RefineOptions::split, track/split.h) and the next started from those rows,

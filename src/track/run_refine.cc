@@ -237,6 +237,24 @@ RowChange SearchRootRow(const Session& s, Objective& objective, const body::Pose
   return {r.pose, r.score, r.score < score, {{"evaluations", r.evaluations}}};
 }
 
+// An earlier run's results in `out` (refined/) moved into out/previous/
+// with its journal, replacing what that held. Nothing moves when there are
+// no results (a run stopped before its first pass left only a journal:
+// previous/ keeps the last run that finished a pass).
+void KeepEarlierRun(const fs::path& out) {
+  const std::vector<std::string> names = {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json", "journal.jsonl"};
+  std::error_code ec;
+  if (!fs::exists(out / "pose.csv", ec) && !fs::exists(out / "summary.json", ec)) return;
+  const fs::path previous = out / "previous";
+  fs::remove_all(previous, ec);
+  CreateFolder(previous.string(), "folder for the earlier refinement");
+  for (const std::string& name : names)
+    if (fs::exists(out / name, ec)) {
+      fs::rename(out / name, previous / name, ec);
+      if (ec) throw InputError((out / name).string(), "", "cannot move it to " + previous.string() + ": " + ec.message());
+    }
+}
+
 }  // namespace
 
 RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
@@ -272,10 +290,10 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   engine.engine->SetScene(in.views(), SessionLighting(s, in.cameras()));
   summary.device = engine.engine->name();
 
-  // A new run's files replace an earlier run's when it first writes them
-  // (after its first pass): until then an earlier run's files stay, so a
-  // run that fails or is stopped early loses nothing. A resumed run
-  // continues the journal.
+  // A new run moves an earlier run's files, journal included, into
+  // refined/previous/ (replacing what was there): refined/ then holds only
+  // this run's results, and a run that fails or is stopped before its first
+  // pass loses nothing. A resumed run continues the journal.
   const fs::path out = fs::path(dir) / "refined";
   CreateFolder(out.string(), "refined output folder");
   const std::string journal_path = (out / "journal.jsonl").string();
@@ -284,6 +302,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   header["repeats"] = repeats;
   const bool resume = options.resume && fs::exists(journal_path);
   if (options.resume && !resume) Warn(options.warn, {journal_path + ": no journal to resume; refining from the first pass"});
+  if (!resume) KeepEarlierRun(out);
   RefineJournal journal = resume ? RefineJournal::Resume(journal_path, header, rows ? initial.poses[0].dof.size() : 0)
                                  : RefineJournal::Create(journal_path, header);
   std::size_t replayed = 0;  // journal entries used so far
@@ -322,15 +341,11 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
       io::JointsCsvWriter w(path, body::PointNames(s.model));
       for (std::size_t i = 0; i < rows; ++i) w.Write(frames[i], times[i], body::JointCentres(s.model, e.poses[i]));
     });
-    if (s.output.sensitivity) {
+    if (s.output.sensitivity)
       ReplaceFile((out / "sensitivity.csv").string(), [&](const std::string& path) {
         io::FrameCsvWriter w(path, SensitivityColumns(s.model), io::FrameCsvWriter::Mode::kCreate);
         for (std::size_t i = 0; i < rows; ++i) w.Write(frames[i], times[i], e.sensitivity[i]);
       });
-    } else {
-      std::error_code ignored;  // an earlier run's: not this run's result
-      fs::remove(out / "sensitivity.csv", ignored);
-    }
     io::WriteFileAtomically((out / "summary.json").string(), json.dump(2) + "\n");
   };
   auto write_files = [&](const Estimates& current) {
@@ -427,22 +442,6 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
     summary.sweep_improved.push_back(st.improved);
   }
 
-  // The root search (track/root_search.h) of the rows written, after the
-  // last repeat's split. Not journaled (deterministic, done again on
-  // resume).
-  const auto search_roots = [&] {
-    if (summary.interrupted || written.poses.empty() || s.refine.root_search.generations <= 0) return;
-    nlohmann::json per_frame = ImproveRows(*engine.engine, s, in, frames, written, stop_requested,
-                                           [&s](Objective& o, const body::Pose& p, double f, std::uint64_t seg) {
-                                             return SearchRootRow(s, o, p, f, seg);
-                                           });
-    if (!stop_requested()) {
-      json["root_search"] = std::move(per_frame);
-      write_rows(written);
-    } else {
-      summary.interrupted = true;
-    }
-  };
   for (int repeat = 0; repeat < repeats && !summary.interrupted; ++repeat) {
     if (repeat > 0) {  // from the split rows of the repeat before
       initial = written;
@@ -525,7 +524,21 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
         summary.interrupted = true;
       }
     }
-    if (repeat + 1 == repeats) search_roots();
+  }
+  // The root search (track/root_search.h) of the rows written, once, after
+  // the last repeat's split. Not journaled (deterministic, done again on
+  // resume). Its rows are what the files hold; no search starts from them.
+  if (!summary.interrupted && !written.poses.empty() && s.refine.root_search.generations > 0) {
+    nlohmann::json per_frame = ImproveRows(*engine.engine, s, in, frames, written, stop_requested,
+                                           [&s](Objective& o, const body::Pose& p, double f, std::uint64_t seg) {
+                                             return SearchRootRow(s, o, p, f, seg);
+                                           });
+    if (!stop_requested()) {
+      json["root_search"] = std::move(per_frame);
+      write_rows(written);
+    } else {
+      summary.interrupted = true;
+    }
   }
   if (!summary.interrupted && replayed < journal.entries().size())
     throw InputError(journal_path, "line " + std::to_string(replayed + 2),

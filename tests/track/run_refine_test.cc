@@ -141,10 +141,16 @@ TEST_CASE("refine: every frame searched again, kept only when it scores better, 
   stopped.stop = &stop;
   stopped.progress = [&](const RefineProgress& p) { stop = p.done == 1; };
   const std::string earlier = ReadFile(three + "/refined/pose.csv");
+  const std::string earlier_summary = ReadFile(three + "/refined/summary.json");
   const RefineSummary early = RunRefine(s, stopped);
   CHECK(early.interrupted);
   CHECK(early.passes == 0);
-  CHECK(ReadFile(three + "/refined/pose.csv") == earlier);  // none written: the earlier run's files stay
+  // None written; the earlier run's files, journal included, moved to refined/previous/.
+  CHECK_FALSE(fs::exists(three + "/refined/pose.csv"));
+  CHECK_FALSE(fs::exists(three + "/refined/summary.json"));
+  CHECK(ReadFile(three + "/refined/previous/pose.csv") == earlier);
+  CHECK(ReadFile(three + "/refined/previous/summary.json") == earlier_summary);
+  CHECK(fs::exists(three + "/refined/previous/journal.jsonl"));
   stop = false;
   stopped.progress = [&](const RefineProgress& p) { stop = p.done == 3; };
   const RefineSummary late = RunRefine(s, stopped);
@@ -152,6 +158,7 @@ TEST_CASE("refine: every frame searched again, kept only when it scores better, 
   CHECK(late.passes == 1);
   CHECK(io::ReadPoseCsv(three + "/refined/pose.csv").rows.size() == 3);
   CHECK(nlohmann::json::parse(ReadFile(three + "/refined/summary.json"))["passes"].size() == 1);
+  CHECK(ReadFile(three + "/refined/previous/pose.csv") == earlier);  // the stopped run had no results to keep
 
   // No pose.csv to refine: one line naming the file.
   RefineRunOptions none;
