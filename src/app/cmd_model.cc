@@ -7,8 +7,8 @@
 // the engine's renderer (its CPU twin, pixel-identical to the GPU up to rounding).
 #include <cctype>
 #include <cmath>
-#include <filesystem>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -25,6 +25,7 @@
 #include "core/error.h"
 #include "engine/cpu_engine.h"
 #include "engine/synthetic_scene.h"
+#include "track/toml_fields.h"  // ShortestDouble
 
 namespace ellitrack::app {
 namespace {
@@ -98,10 +99,12 @@ void AddModelCommand(CLI::App& app) {
       const double value = dof < 0 ? 0.0 : std::strtod(kv.c_str() + eq + 1, &end);
       if (dof < 0 || end == kv.c_str() + eq + 1 || *end != '\0' || !std::isfinite(value))
         throw InvalidArgument("--set " + kv + ": expected DOF=VALUE with a DoF name of the model and a number");
+      const body::Limits l = body::DofLimits(m.model)[static_cast<std::size_t>(dof)];
+      if (value < l.min || value > l.max)  // only the DoF set: a model's limits need not hold its zero pose
+        throw InvalidArgument("--set " + kv + ": outside the model's limits " + track::ShortestDouble(l.min) + " .. " +
+                              track::ShortestDouble(l.max));
       pose.dof[static_cast<std::size_t>(dof)] = value;
     }
-    if (const std::vector<std::string> out = body::LimitViolations(m.model, pose); !out.empty())
-      throw InvalidArgument("--set: " + out.front() + " is outside the model's limits (ellitrack model shows them)");
     if (!opt->preview.empty()) {  // checked before anything is printed or written
       std::string ext = std::filesystem::path(opt->preview).extension().string();
       for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

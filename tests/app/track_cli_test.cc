@@ -171,7 +171,7 @@ TEST_CASE("ellitrack track fails with one line and exit code 1") {
     const std::string model = std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml";
     RequireOneLineError(Run(dir, "model " + model + " --preview " + dir.File("p.txt")), "--preview: must name a .png file");
     RequireOneLineError(Run(dir, "model " + model + " --preview " + dir.File("p.png") + " --set l_knee_flexion=1000"),
-                        "--set: l_knee_flexion is outside the model's limits");
+                        "--set l_knee_flexion=1000: outside the model's limits");
     CHECK_FALSE(fs::exists(dir.File("p.png")));
     RequireOneLineError(Run(dir, "bench --width -5 --no-cpu"), "--width");
     RequireOneLineError(Run(dir, "bench --seconds nan --no-cpu"), "--seconds");
