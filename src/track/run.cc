@@ -120,6 +120,13 @@ struct ResumeState {
   std::optional<int> last_frame;
   std::vector<body::Pose> history;
   std::optional<io::SummaryJson> summary;
+  // The cuts to make (file, bytes kept), made by Cut() once everything else
+  // that can fail before the first frame has been done.
+  std::vector<std::pair<std::string, std::optional<std::uintmax_t>>> cuts;
+
+  void Cut() const {
+    for (const auto& [path, cut_to] : cuts) io::CutForResume(path, cut_to);
+  }
 };
 
 ResumeState PrepareResume(const Session& s, const std::string& out, const std::function<void(const std::string&)>& warn) {
@@ -130,6 +137,7 @@ ResumeState PrepareResume(const Session& s, const std::string& out, const std::f
   const std::string summary_path = (fs::path(out) / "summary.json").string();
   io::PoseResume pose = io::InspectPoseCsvResume(pose_path, dofs);
   io::JointsResume jr = io::InspectJointsCsvResume(joints_path, joints);
+  const std::size_t rows_in_pose = pose.table.rows.size(), rows_in_joints = jr.table.rows.size();
   std::size_t common = 0;
   while (common < pose.table.rows.size() && common < jr.table.rows.size() &&
          pose.table.rows[common].frame == jr.table.rows[common].frame)
@@ -145,9 +153,13 @@ ResumeState PrepareResume(const Session& s, const std::string& out, const std::f
     warn(sensitivity_path + ": missing; its rows start at the resumed frame " + std::to_string(*pose.last_frame + 1));
   ResumeState state;
   if (fs::exists(summary_path)) state.summary = io::SummaryJson::Load(summary_path, keep);
-  io::CutForResume(pose_path, pose.cut_to);  // all read and checked: now cut
-  io::CutForResume(joints_path, jr.cut_to);
-  if (sensitivity) io::CutForResume(sensitivity_path, sensitivity->cut_to);
+  if (warn && common < std::max(rows_in_pose, rows_in_joints))
+    warn((rows_in_pose > rows_in_joints ? pose_path : joints_path) + ": " +
+         std::to_string(std::max(rows_in_pose, rows_in_joints) - common) + " complete row(s) after frame " +
+         (common > 0 ? std::to_string(keep) : std::string("none")) + " dropped: " +
+         (rows_in_pose > rows_in_joints ? joints_path : pose_path) + " lacks them; they are tracked again");
+  state.cuts = {{pose_path, pose.cut_to}, {joints_path, jr.cut_to}};
+  if (sensitivity) state.cuts.emplace_back(sensitivity_path, sensitivity->cut_to);
   state.last_frame = pose.last_frame;
   const auto& rows = pose.table.rows;
   for (std::size_t i = rows.size() > 2 ? rows.size() - 2 : 0; i < rows.size(); ++i)
@@ -237,13 +249,17 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
   }
   RunSummary summary;
   summary.first_frame = first;
-  if (first >= range.end) return summary;  // nothing left
+  if (first >= range.end) {  // nothing left
+    resume.Cut();
+    return summary;
+  }
 
+  const body::Pose initial = resume.history.empty() ? InitialPose(s, in.cameras()) : resume.history.back();
   EngineHolder engine = MakeEngine(options.device);
   engine.engine->SetScene(in.views(), SessionLighting(s, in.cameras()));
   summary.device = engine.engine->name();
-  const body::Pose initial = resume.history.empty() ? InitialPose(s, in.cameras()) : resume.history.back();
 
+  resume.Cut();  // nothing left to fail before the first frame but the writers
   const auto mode = options.resume ? io::FrameCsvWriter::Mode::kAppend : io::FrameCsvWriter::Mode::kCreate;
   io::PoseCsvWriter pose_csv(pose_path, body::DofNames(s.model), mode);
   io::JointsCsvWriter joints_csv(joints_path, body::PointNames(s.model), mode);

@@ -1,6 +1,7 @@
 #include "track/session_inputs.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 
@@ -221,13 +222,15 @@ body::Pose InitialPose(const Session& session, const camera::CameraSet& cameras)
   }
   // A calibration in other units (mm for m), or a start pose of another
   // set-up, puts the body outside every image: the search would then chase
-  // nothing and write garbage.
+  // nothing and write garbage. Refused when no joint centre or tip projects
+  // within half an image of any camera's image (lenient: a close-up camera
+  // may see the body between its joints).
   const std::vector<glm::dvec3> centres = body::JointCentres(session.model, pose);
   bool seen = false;
   for (const camera::Camera& c : cameras)
     for (const glm::dvec3& x : centres)
       if (const auto p = camera::Project(c, x))
-        seen = seen || (p->x >= -0.5 && p->y >= -0.5 && p->x <= c.width - 0.5 && p->y <= c.height - 0.5);
+        seen = seen || (std::abs(p->x - 0.5 * (c.width - 1)) <= c.width && std::abs(p->y - 0.5 * (c.height - 1)) <= c.height);
   if (!seen) {
     char root[96];
     std::snprintf(root, sizeof root, "%.3f, %.3f, %.3f", pose.dof[0], pose.dof[1], pose.dof[2]);

@@ -65,8 +65,9 @@ class SessionInputs {
 engine::Lighting SessionLighting(const Session& session, const camera::CameraSet& cameras);
 
 // The pose of the first frame, within the model's limits. Throws InputError
-// naming the session key (or the digitised file) when it cannot be made or
-// lies outside the limits.
+// naming the session key (or the digitised file) when it cannot be made,
+// lies outside the limits, or is in no camera's image (no joint centre or
+// tip within half an image of any image: a calibration in other units).
 body::Pose InitialPose(const Session& session, const camera::CameraSet& cameras);
 
 }  // namespace ellitrack::track

@@ -122,8 +122,17 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
       fs::copy_file(full + "/" + name, part + "/" + name);
     const std::string header = ReadAll(full + "/pose.csv").substr(0, ReadAll(full + "/pose.csv").find('\n') + 1);
     std::ofstream(part + "/pose.csv", std::ios::trunc) << header;  // no rows, joints.csv both
-    const RunSummary resumed = Run(s, part, "0:2", true);
+    RunOptions o2;
+    o2.out_dir = part;
+    o2.frames = "0:2";
+    o2.resume = true;
+    std::vector<std::string> warnings;
+    o2.warn = [&](const std::string& w) { warnings.push_back(w); };
+    const RunSummary resumed = RunTrack(s, o2);
     CHECK(resumed.first_frame == 0);
+    REQUIRE(warnings.size() == 1);
+    CHECK_THAT(warnings[0], Catch::Matchers::Contains("joints.csv: 2 complete row(s) after frame none dropped") &&
+                                Catch::Matchers::Contains("pose.csv lacks them"));
     CHECK(ReadAll(part + "/pose.csv") == ReadAll(full + "/pose.csv"));
     CHECK(ReadAll(part + "/joints.csv") == ReadAll(full + "/joints.csv"));
     CHECK(ReadAll(part + "/sensitivity.csv") == ReadAll(full + "/sensitivity.csv"));
