@@ -19,6 +19,12 @@ bool SameLetters(const std::string& a, const std::string& b) {
   return true;
 }
 
+std::string Join(const std::vector<std::string>& names) {
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ",") + n;
+  return list;
+}
+
 // Rows of a `name,<numeric columns...>` file with `columns` numeric values,
 // header skipped; checks names are present and unique.
 std::vector<std::pair<std::string, std::vector<double>>> ReadNamedRows(const std::string& path, size_t columns,
@@ -33,17 +39,19 @@ std::vector<std::pair<std::string, std::vector<double>>> ReadNamedRows(const std
                        "expected " + std::to_string(columns + 1) + " comma-separated fields, got " +
                            std::to_string(row.fields.size()));
     }
-    if (r == 0 && !LooksNumeric(row.fields[1])) {  // a header: its value columns must be ours, in order
-      for (size_t c = 0; c < columns; ++c)
-        if (!SameLetters(row.fields[c + 1], what[c]))
-          throw InputError(path, "line 1 column " + std::to_string(c + 2),
-                           "header '" + row.fields[c + 1] + "' where '" + what[c] + "' is expected (columns: name," +
-                               [&] {
-                                 std::string list;
-                                 for (size_t k = 0; k < columns; ++k) list += (k ? "," : "") + what[k];
-                                 return list;
-                               }() +
-                               ")");
+    // A first row with no number among its values is a header; its value
+    // columns must be ours, in order (a swapped u,v read by position would be
+    // silently wrong). Image points may also be headed x,y.
+    bool header = r == 0;
+    for (size_t c = 0; c < columns; ++c) header = header && !LooksNumeric(row.fields[c + 1]);
+    if (header) {
+      for (size_t c = 0; c < columns; ++c) {
+        const std::string& got = row.fields[c + 1];
+        const bool alias = columns == 2 && SameLetters(got, c == 0 ? "x" : "y");
+        if (!SameLetters(got, what[c]) && !alias)
+          throw InputError(path, "line " + std::to_string(row.line) + " column " + std::to_string(c + 2),
+                           "header '" + got + "' where '" + what[c] + "' is expected (columns: name," + Join(what) + ")");
+      }
       continue;
     }
     const std::string& name = row.fields[0];

@@ -1,9 +1,9 @@
 // Control points (`name,X,Y,Z`, metres) and digitised image points
 // (`name,u,v`, pixels in the project convention: centre of the top-left pixel
-// at (0,0), v down) as CSV files. A first row whose numeric columns are not
-// numbers is a header: its columns must be X,Y,Z or u,v in that order (any
-// case), else InputError naming the column (a swapped u,v would be read as
-// its values' positions say, silently wrong).
+// at (0,0), v down) as CSV files. A first row with no number among its value
+// columns is a header: they must be X,Y,Z or u,v (or x,y) in that order (any
+// case), else InputError naming the column (a swapped u,v would be read by
+// position, silently wrong).
 #pragma once
 
 #include <string>

@@ -41,6 +41,11 @@ TEST_CASE("Malformed point files give one-line errors naming file and line") {
   CHECK_THROWS_WITH(ReadImagePoints(Write(dir, "s.csv", "name,v,u\na,1,2\n")),
                     Catch::Contains("s.csv: line 1 column 2: header 'v' where 'u' is expected (columns: name,u,v)"));
   CHECK(ReadControlPoints(Write(dir, "l.csv", "name,x,y,z\na,1,2,3\n")).size() == 1);  // any case
+  CHECK(ReadImagePoints(Write(dir, "xy.csv", "# digitised\nname,x,y\na,1,2\n")).size() == 1);
+  CHECK_THROWS_WITH(ReadImagePoints(Write(dir, "c.csv", "# digitised\nname,v,u\na,1,2\n")),
+                    Catch::Contains("c.csv: line 2 column 2"));
+  CHECK_THROWS_WITH(ReadImagePoints(Write(dir, "m.csv", "a,1.2x,3\n")), Catch::Contains("m.csv: line 1") &&
+                                                                            !Catch::Contains("header"));
   CHECK_THROWS_AS(ReadControlPoints(dir.File("missing.csv")), InputError);
 }
 
