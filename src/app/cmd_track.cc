@@ -205,7 +205,7 @@ void AddTrackCommand(CLI::App& app) {
       ->check(NonEmptyPath());
   cmd->add_option("--frames", args->run.frames, "Frame range A:B (frames A..B-1; default: the session's)")
       ->check(NonEmpty("A:B"));
-  cmd->add_flag("--resume", args->run.resume, "Continue after the last complete frame of pose.csv");
+  cmd->add_flag("--resume", args->run.resume, "Continue after the last frame pose.csv and joints.csv both hold");
   cmd->add_option("--device", args->run.device, "Vulkan device name (substring), or 'cpu' for the CPU twin");
   cmd->add_flag("--quiet", args->quiet, "No progress bar, no closing line");
   cmd->callback([args] { RunTrackCommand(*args); });

@@ -53,7 +53,7 @@ Camera ReadCamera(const std::string& path, const std::string& key, const toml::t
   const std::vector<double> size = r.Numbers(t, "size", 2, 2);
   if (size[0] != std::round(size[0]) || size[1] != std::round(size[1])) r.Fail("size", "must be whole pixels");
   if (!(size[0] >= 1 && size[0] <= 65536 && size[1] >= 1 && size[1] <= 65536))  // before the int conversion
-    r.Fail("size", "must be 1 .. 65536 pixels each, got [" + std::to_string(size[0]) + ", " + std::to_string(size[1]) + "]");
+    r.Fail("size", "must be 1 .. 65536 pixels each");
   c.width = static_cast<int>(size[0]);
   c.height = static_cast<int>(size[1]);
   const toml::array& m = r.Array(t, "matrix", 3, 3);
@@ -91,7 +91,8 @@ toml::array ToArray(const T& values) {
 }  // namespace
 
 CameraSet ReadCalibToml(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "no such calibration file");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "", "no such calibration file");
   toml::table root;
   try {
     root = toml::parse_file(path);

@@ -15,8 +15,9 @@
 //    "sensitivity": [values, sensitivity.h layout; empty when not computed],
 //    "record": {the frame's summary.json record: frame, searched, score, ...}}
 // Doubles are written in their shortest exact form, so they read back
-// exactly; NaN and infinities in pose and sensitivity as "nan", "inf",
-// "-inf", a record's NaN score as null (read back as NaN).
+// exactly; NaN and infinities in sensitivity as "nan", "inf", "-inf"
+// (Resume refuses a non-finite pose value, naming its line and index), a
+// record's NaN score as null (read back as NaN).
 #pragma once
 
 #include <cstddef>

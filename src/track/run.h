@@ -37,7 +37,7 @@ struct Progress {
 struct RunOptions {
   std::string out_dir;  // empty: session.output.folder
   std::string frames;   // frame range text; empty: session.frames
-  bool resume = false;  // continue after the last complete row of pose.csv
+  bool resume = false;  // continue after the last frame pose.csv and joints.csv both hold
   // Vulkan device name substring (ContextOptions); "cpu": the engine's CPU twin.
   std::string device;
   std::function<void(const std::string&)> warn;        // one line per warning; may be empty

@@ -182,6 +182,7 @@ void ParseOutput(const Fields& f, Session& s) {
   const std::string folder = f.Path("folder");
   s.output.folder = Resolve(s.dir, folder.empty() ? "ellitrack_out" : folder);
   s.output.images = f.String("images").value_or("");
+  if (f.String("images") && s.output.images.empty()) f.Fail("images", "must not be empty (leave the key out for none)");
   s.output.montage = f.Bool("montage").value_or(true);
   s.output.montage_scale = f.Positive("montage_scale", s.output.montage_scale);
   if (s.output.montage_scale > 1) f.Fail("montage_scale", "must be in (0, 1]");

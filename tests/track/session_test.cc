@@ -209,6 +209,7 @@ TEST_CASE("session errors are one line naming the file and the key") {
              Contains("session.toml: camera[2].background: must not be empty"));
   CHECK_THAT(ParseError(kMinimal + "[initial]\npose = \"\"\n"), Contains("session.toml: initial.pose: must not be empty"));
   CHECK_THAT(ParseError(kMinimal + "[output]\nfolder = \"\"\n"), Contains("session.toml: output.folder: must not be empty"));
+  CHECK_THAT(ParseError(kMinimal + "[output]\nimages = \"\"\n"), Contains("session.toml: output.images: must not be empty"));
   CHECK_THAT(ParseError(std::string("model = \"\"\n") + kMinimal), Contains("session.toml: model: must not be empty"));
   {
     std::string nine = kMinimal + "[lighting]\n";
