@@ -264,8 +264,12 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
   io::PoseCsvWriter pose_csv(pose_path, body::DofNames(s.model), mode);
   io::JointsCsvWriter joints_csv(joints_path, body::PointNames(s.model), mode);
   std::optional<io::FrameCsvWriter> sensitivity_csv;
-  if (s.output.sensitivity)
+  if (s.output.sensitivity) {
     sensitivity_csv.emplace((fs::path(out) / "sensitivity.csv").string(), SensitivityColumns(s.model), mode);
+  } else if (!options.resume) {  // an earlier run's, beside this run's files, would pass for this one's
+    std::error_code ignored;
+    fs::remove(fs::path(out) / "sensitivity.csv", ignored);
+  }
   io::SummaryJson json = resume.summary ? std::move(*resume.summary) : io::SummaryJson(summary_path);
   json.SetSettings(Settings(s, in, range));
   json.SetDevice(summary.device);

@@ -153,6 +153,8 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
     plain.output.sensitivity = false;
     plain.output.montage = false;
     const std::string out = dir.File("nosens_out");
+    fs::create_directories(out);
+    fs::copy_file(full + "/sensitivity.csv", out + "/sensitivity.csv");  // an earlier run's
     CHECK(Run(plain, out, "0:2").frames == 2);
     CHECK_FALSE(fs::exists(out + "/sensitivity.csv"));
     CHECK(ReadAll(out + "/pose.csv") == ReadAll(full + "/pose.csv"));
