@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "body/model.h"
 #include "core/error.h"
 #include "io/result_csv.h"
 
@@ -21,6 +22,10 @@ Motion LoadMotion(const std::string& path, const body::BodyModel& model) {
     m.frames.push_back(row.frame);
     m.times.push_back(row.time);
     m.poses.push_back(body::Pose{row.dof});
+    // A truth outside the limits is one the tracker cannot reach: refused.
+    if (const std::vector<std::string> out = body::LimitViolations(model, m.poses.back()); !out.empty())
+      throw InputError(path, "frame " + std::to_string(row.frame) + ": " + out.front(),
+                       "outside the model's limits (ellitrack model lists them)");
   }
   // Times are written with 6 decimals: round the rate to 0.001 frames/s (1/30 s -> 30, not 30.0003).
   if (m.times.size() > 1)

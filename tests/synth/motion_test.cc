@@ -4,7 +4,9 @@
 
 #include <catch2/catch.hpp>
 
+#include "body/model.h"
 #include "core/error.h"
+#include "io/result_csv.h"
 #include "common/temp_dir.h"
 #include "synth_test_util.h"
 
@@ -59,6 +61,12 @@ TEST_CASE("motion errors name the file and the column") {
   bad.replace(f3 + 1, bad.find(',', f3 + 1) - f3 - 1, "nan");
   Write(path, bad);
   CHECK_THAT(Error(path), Contains("m.csv: line 2 (frame 0) root_y: no finite value"));
+  {  // A DoF beyond the model's limits: a truth the tracker could not reach.
+    body::Pose p = testing::TestPose(1);
+    p.dof[static_cast<std::size_t>(body::FindDof(testing::Adult(), "l_knee_flexion"))] = 1000.0;
+    io::PoseCsvWriter(path, body::DofNames(testing::Adult())).Write(1, 0.02, p.dof, 0.0);
+    CHECK_THAT(Error(path), Contains("m.csv: frame 1: l_knee_flexion: outside the model's limits"));
+  }
   Write(path, text.substr(0, text.find('\n') + 1));
   CHECK_THAT(Error(path), Contains("no rows"));
   CHECK_THROWS_AS(LoadMotion(dir.File("none.csv"), testing::Adult()), InputError);
