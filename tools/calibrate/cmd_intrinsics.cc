@@ -85,7 +85,8 @@ void Run(const IntrinsicsOptions& o) {
     std::cout << "  " << (im.used ? "used     " : "REJECTED ") << im.path;
     if (im.used) {
       ++used;
-      std::cout << "  (view rms " << Fixed(im.view_rms_px) << " px, edges " << Fixed(im.edge_width_px) << " px)";
+      std::cout << "  (view rms " << Fixed(im.view_rms_px) << " px, edges " << Fixed(im.edge_width_px) << " px, tilt "
+                << Fixed(im.tilt_deg, 0) << " deg)";
     } else {
       std::cout << ": " << im.reason;
     }
