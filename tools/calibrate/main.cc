@@ -1,5 +1,6 @@
 // ellitrack-calibrate: DLT calibration, chessboard intrinsics, format
 // conversion and calibration checks. Errors print one line and exit 1.
+#include <exception>
 #include <iostream>
 
 #include <opencv2/core.hpp>
@@ -23,14 +24,17 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {  // a usage error: one line, exit 1, as every other error
-    std::cerr << "ellitrack-calibrate: " << e.what() << " (see --help)\n";
+    std::cerr << "ellitrack-calibrate: error: " << e.what() << " (see --help)\n";
     return 1;
   } catch (const ellitrack::Error& e) {
-    std::cerr << "ellitrack-calibrate: " << e.what() << "\n";
+    std::cerr << "ellitrack-calibrate: error: " << e.what() << "\n";
     return 1;
   } catch (const cv::Exception& e) {
-    std::cerr << "ellitrack-calibrate: OpenCV: " << e.msg << "\n";
+    std::cerr << "ellitrack-calibrate: error: OpenCV: " << e.msg << "\n";
     return 1;
+  } catch (const std::exception& e) {  // as ellitrack: never an abort
+    std::cerr << "ellitrack-calibrate: internal error: " << e.what() << "\n";
+    return 2;
   }
   return 0;
 }
