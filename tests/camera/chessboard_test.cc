@@ -113,7 +113,9 @@ TEST_CASE("Boards seen only face-on do not determine the focal length: refused, 
     board.copyTo(placed(cv::Rect(180, 40, board.cols, board.rows)));
     cv::warpAffine(placed, turned, cv::getRotationMatrix2D({320.f, 240.f}, angle, 1.0), placed.size(), cv::INTER_LINEAR,
                    cv::BORDER_CONSTANT, cv::Scalar(255));
-    paths.push_back(dir.File("b" + std::to_string(paths.size()) + ".png"));
+    std::string name = "b";  // (not "b" + std::to_string(...): GCC 12's -Wrestrict false positive at -O3)
+    name += std::to_string(paths.size());
+    paths.push_back(dir.File(name + ".png"));
     REQUIRE(cv::imwrite(paths.back(), turned));
   }
   CHECK_THROWS_WITH(CalibrateIntrinsics(paths, ParseBoard("4x7", 0.04, "test"), "cam"),
