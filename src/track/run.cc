@@ -142,7 +142,18 @@ ResumeState PrepareResume(const Session& s, const std::string& out, const std::f
   while (common < pose.table.rows.size() && common < jr.table.rows.size() &&
          pose.table.rows[common].frame == jr.table.rows[common].frame)
     ++common;
-  // Frames ascend in both files (checked), so this keeps exactly the common run.
+  std::string lacking = rows_in_pose > rows_in_joints ? joints_path : pose_path;
+  // summary.json is written last for each frame: a frame without its record
+  // there is tracked again, so the resumed summary is whole.
+  ResumeState state;
+  if (fs::exists(summary_path)) {
+    const io::SummaryJson written = io::SummaryJson::Load(summary_path);
+    const int last = written.frames().empty() ? std::numeric_limits<int>::min() : written.frames().back().frame;
+    const std::size_t before = common;
+    while (common > 0 && pose.table.rows[common - 1].frame > last) --common;
+    if (common < before) lacking = summary_path;
+  }
+  // Frames ascend in every file (checked), so this keeps exactly the common run.
   const int keep = common > 0 ? pose.table.rows[common - 1].frame : std::numeric_limits<int>::min();
   pose = io::InspectPoseCsvResume(pose_path, dofs, keep);
   jr = io::InspectJointsCsvResume(joints_path, joints, keep);
@@ -151,13 +162,12 @@ ResumeState PrepareResume(const Session& s, const std::string& out, const std::f
     sensitivity = io::InspectFrameCsvResume(sensitivity_path, SensitivityColumns(s.model), keep);
   else if (s.output.sensitivity && pose.last_frame && warn)
     warn(sensitivity_path + ": missing; its rows start at the resumed frame " + std::to_string(*pose.last_frame + 1));
-  ResumeState state;
   if (fs::exists(summary_path)) state.summary = io::SummaryJson::Load(summary_path, keep);
   if (warn && common < std::max(rows_in_pose, rows_in_joints))
-    warn((rows_in_pose > rows_in_joints ? pose_path : joints_path) + ": " +
+    warn((rows_in_pose >= rows_in_joints ? pose_path : joints_path) + ": " +
          std::to_string(std::max(rows_in_pose, rows_in_joints) - common) + " complete row(s) after frame " +
-         (common > 0 ? std::to_string(keep) : std::string("none")) + " dropped: " +
-         (rows_in_pose > rows_in_joints ? joints_path : pose_path) + " lacks them; they are tracked again");
+         (common > 0 ? std::to_string(keep) : std::string("none")) + " dropped: " + lacking +
+         " lacks them; they are tracked again");
   state.cuts = {{pose_path, pose.cut_to}, {joints_path, jr.cut_to}};
   if (sensitivity) state.cuts.emplace_back(sensitivity_path, sensitivity->cut_to);
   state.last_frame = pose.last_frame;

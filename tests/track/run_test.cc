@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "io/image_file.h"
 #include "io/result_csv.h"
+#include "io/summary_json.h"
 #include "session_fixture.h"
 
 namespace ellitrack::track {
@@ -136,6 +137,24 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
     CHECK(ReadAll(part + "/pose.csv") == ReadAll(full + "/pose.csv"));
     CHECK(ReadAll(part + "/joints.csv") == ReadAll(full + "/joints.csv"));
     CHECK(ReadAll(part + "/sensitivity.csv") == ReadAll(full + "/sensitivity.csv"));
+  }
+  SECTION("a frame whose record did not reach summary.json (written last) is tracked again") {
+    const std::string part = dir.File("part");
+    fs::create_directories(part);
+    for (const char* name : {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json"})
+      fs::copy_file(full + "/" + name, part + "/" + name);
+    io::SummaryJson::Load(part + "/summary.json", 0).Write();  // frame 1's record lost in a crash
+    RunOptions o2;
+    o2.out_dir = part;
+    o2.frames = "0:2";
+    o2.resume = true;
+    std::vector<std::string> warnings;
+    o2.warn = [&](const std::string& w) { warnings.push_back(w); };
+    CHECK(RunTrack(s, o2).first_frame == 1);
+    REQUIRE(warnings.size() == 1);
+    CHECK_THAT(warnings[0], Catch::Matchers::Contains("summary.json lacks them"));
+    CHECK(ReadAll(part + "/pose.csv") == ReadAll(full + "/pose.csv"));
+    CHECK(nlohmann::json::parse(ReadAll(part + "/summary.json"))["frames"].size() == 2);
   }
   SECTION("a malformed file to resume is refused before any file is cut") {
     const std::string part = dir.File("part");
