@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 
 #include <catch2/catch.hpp>
@@ -27,12 +28,20 @@ std::string ReadAll(const std::string& path) {
   return s.str();
 }
 
-RunSummary Run(const Session& s, const std::string& out, const std::string& frames, bool resume = false) {
+RunSummary Run(const Session& s, const std::string& out, const std::string& frames, bool resume = false,
+               std::vector<std::string>* warnings = nullptr) {
   RunOptions o;
   o.out_dir = out;
   o.frames = frames;
   o.resume = resume;
+  if (warnings) o.warn = [warnings](const std::string& w) { warnings->push_back(w); };
   return RunTrack(s, o);
+}
+
+// A copy of a finished run's result files `names` (from `from`) in a new folder `to`.
+void CopyResults(const std::string& from, const std::string& to, std::initializer_list<const char*> names) {
+  fs::create_directories(to);
+  for (const char* name : names) fs::copy_file(from + "/" + name, to + "/" + name);
 }
 
 TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed to the same pose.csv") {
@@ -118,18 +127,11 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
   }
   SECTION("resuming files that disagree: both cut to the frames they share, the rest tracked again") {
     const std::string part = dir.File("part");
-    fs::create_directories(part);
-    for (const char* name : {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json"})
-      fs::copy_file(full + "/" + name, part + "/" + name);
+    CopyResults(full, part, {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json"});
     const std::string header = ReadAll(full + "/pose.csv").substr(0, ReadAll(full + "/pose.csv").find('\n') + 1);
     std::ofstream(part + "/pose.csv", std::ios::trunc) << header;  // no rows, joints.csv both
-    RunOptions o2;
-    o2.out_dir = part;
-    o2.frames = "0:2";
-    o2.resume = true;
     std::vector<std::string> warnings;
-    o2.warn = [&](const std::string& w) { warnings.push_back(w); };
-    const RunSummary resumed = RunTrack(s, o2);
+    const RunSummary resumed = Run(s, part, "0:2", true, &warnings);
     CHECK(resumed.first_frame == 0);
     REQUIRE(warnings.size() == 1);
     CHECK_THAT(warnings[0], Catch::Matchers::Contains("joints.csv: 2 complete row(s) after frame none dropped") &&
@@ -140,17 +142,10 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
   }
   SECTION("a frame whose record did not reach summary.json (written last) is tracked again") {
     const std::string part = dir.File("part");
-    fs::create_directories(part);
-    for (const char* name : {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json"})
-      fs::copy_file(full + "/" + name, part + "/" + name);
+    CopyResults(full, part, {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json"});
     io::SummaryJson::Load(part + "/summary.json", 0).Write();  // frame 1's record lost in a crash
-    RunOptions o2;
-    o2.out_dir = part;
-    o2.frames = "0:2";
-    o2.resume = true;
     std::vector<std::string> warnings;
-    o2.warn = [&](const std::string& w) { warnings.push_back(w); };
-    CHECK(RunTrack(s, o2).first_frame == 1);
+    CHECK(Run(s, part, "0:2", true, &warnings).first_frame == 1);
     REQUIRE(warnings.size() == 1);
     CHECK_THAT(warnings[0], Catch::Matchers::Contains("summary.json lacks them"));
     CHECK(ReadAll(part + "/pose.csv") == ReadAll(full + "/pose.csv"));
@@ -158,8 +153,7 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
   }
   SECTION("a malformed file to resume is refused before any file is cut") {
     const std::string part = dir.File("part");
-    fs::create_directories(part);
-    for (const char* name : {"pose.csv", "joints.csv", "sensitivity.csv"}) fs::copy_file(full + "/" + name, part + "/" + name);
+    CopyResults(full, part, {"pose.csv", "joints.csv", "sensitivity.csv"});
     const std::string pose = ReadAll(full + "/pose.csv");
     std::ofstream(part + "/pose.csv", std::ios::trunc) << pose.substr(0, pose.rfind('\n', pose.size() - 2) + 1);
     std::ofstream(part + "/summary.json") << "{garbage";
