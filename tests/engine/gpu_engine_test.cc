@@ -95,6 +95,41 @@ TEST_CASE("GPU renders match the CPU twin per pixel", "[engine][gpu]") {
   RequireNoValidationMessages();
 }
 
+// Real rigs mix cameras: a portrait view beside landscape ones, sizes that
+// are not multiples of the tile or of the pyramid's 4. Every view keeps its
+// own grid and pixel offset in one batch; the twin must agree per view.
+TEST_CASE("GPU matches the CPU twin with views of different sizes", "[engine][gpu]") {
+  const int tile = GENERATE(8, 16);
+  GpuEngine gpu(TestContext(), GpuEngineOptions{.tile_size = tile});
+  CpuEngine cpu;
+  const auto scene = MakeTestScene(21, {{163, 121}, {97, 141}, {150, 150}, {130, 66}});
+  SetUpBoth(gpu, cpu, scene, scene.lighting, /*background=*/true);
+  const auto candidates = MakeCandidates(22, scene.truth, 9);
+  for (int level = 0; level < 3; ++level)
+    for (bool incremental : {false, true}) {
+      INFO("tile " << tile << " level " << level << " incremental " << incremental);
+      Batch batch{9, candidates, ~std::uint64_t{0}, level, true};
+      batch.incremental = incremental;
+      const auto c = cpu.Score(batch);
+      RequireClose(gpu.Score(batch), c);
+      for (std::size_t v = 0; v < scene.views.size(); ++v) REQUIRE(c[v].mask_pixels > 0);  // the truth is seen in every view
+    }
+  for (int level = 0; level < 3; ++level) {
+    const auto g = gpu.RenderViews(scene.truth, ~std::uint64_t{0}, level);
+    const auto c = cpu.RenderViews(scene.truth, ~std::uint64_t{0}, level);
+    REQUIRE(g.size() == scene.views.size());
+    for (std::size_t v = 0; v < g.size(); ++v) {
+      INFO("level " << level << " view " << v);
+      const View at = scene.views[v].AtLevel(level);
+      REQUIRE(g[v].width == at.width);
+      REQUIRE(g[v].height == at.height);
+      REQUIRE(g[v].segment == c[v].segment);
+      REQUIRE(g[v].target_through_mask_rgb == c[v].target_through_mask_rgb);
+    }
+  }
+  RequireNoValidationMessages();
+}
+
 TEST_CASE("Culling changes the work, not the scores", "[engine][gpu]") {
   GpuEngine gpu(TestContext());
   const auto scene = MakeTestScene(11);
