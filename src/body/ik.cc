@@ -8,6 +8,7 @@
 #include "body/kinematics.h"
 #include "body/rotation.h"
 #include "core/error.h"
+#include "core/parallel.h"
 
 namespace ellitrack::body {
 
@@ -249,21 +250,27 @@ constexpr int kStartIterations = 30;
 void GridSearch(const Problem& pr, const std::vector<int>& grid, const std::vector<int>& dofs,
                 const std::vector<int>& pts, const std::vector<double>& x, std::vector<double>* best,
                 double* best_cost) {
-  int combos = 1;
+  std::size_t combos = 1;
   for (std::size_t i = 0; i < grid.size(); ++i) combos *= 3;
-  for (int c = 0; c < combos; ++c) {
-    std::vector<double> xs = x;
-    for (int i = 0, code = c; i < static_cast<int>(grid.size()); ++i, code /= 3) {
-      const int d = grid[i];
-      xs[d] = pr.lo(d) + (pr.hi(d) - pr.lo(d)) * (1.0 + 2.0 * (code % 3)) / 6.0;
+  // The starts are independent: fitted in parallel, then taken in grid
+  // order, so the result is the same as fitting them one after another.
+  std::vector<std::vector<double>> fitted(combos, x);
+  std::vector<double> costs(combos);
+  ParallelFor(combos, [&](std::size_t c) {
+    std::vector<double>& xs = fitted[c];
+    std::size_t code = c;
+    for (int d : grid) {
+      xs[d] = pr.lo(d) + (pr.hi(d) - pr.lo(d)) * (1.0 + 2.0 * static_cast<double>(code % 3)) / 6.0;
+      code /= 3;
     }
     pr.Minimise(&xs, dofs, pts, kStartIterations);
-    const double cost = pr.Cost(xs, dofs, pts);
-    if (cost < *best_cost * (1.0 - 1e-9)) {
-      *best = xs;
-      *best_cost = cost;
+    costs[c] = pr.Cost(xs, dofs, pts);
+  });
+  for (std::size_t c = 0; c < combos; ++c)
+    if (costs[c] < *best_cost * (1.0 - 1e-9)) {
+      *best = fitted[c];
+      *best_cost = costs[c];
     }
-  }
 }
 
 // Step (2) for the joint of segment s: a window of joints around it - the
