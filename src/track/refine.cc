@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "track/prediction.h"
 #include "track/sensitivity.h"
 
 namespace ellitrack::track {
@@ -17,6 +18,27 @@ std::vector<body::Pose> RefineStarts(const body::BodyModel& model, const std::ve
   std::vector<body::Pose> starts = poses;
   for (std::size_t i = 1; i + 1 < poses.size(); ++i) starts[i] = MidwayPose(model, poses[i - 1], poses[i + 1], space);
   return starts;
+}
+
+std::vector<std::optional<body::Pose>> EndStarts(const body::BodyModel& model, const std::vector<int>& frames,
+                                                 const std::vector<body::Pose>& poses, PredictionSpace space) {
+  if (frames.size() != poses.size())
+    throw InvalidArgument("refine: " + std::to_string(frames.size()) + " frames but " + std::to_string(poses.size()) +
+                          " poses");
+  std::vector<std::optional<body::Pose>> out(poses.size());
+  const PredictionOptions options{space};
+  std::size_t begin = 0;
+  for (std::size_t i = 1; i <= frames.size(); ++i) {
+    if (i < frames.size() && frames[i] == frames[i - 1] + 1) continue;
+    if (i - begin >= 3) {  // the run [begin, i)
+      const std::vector<body::Pose> towards_first = {poses[begin + 2], poses[begin + 1]};
+      const std::vector<body::Pose> towards_last = {poses[i - 3], poses[i - 2]};
+      out[begin] = PredictPose(model, towards_first, poses[begin], options);
+      out[i - 1] = PredictPose(model, towards_last, poses[i - 1], options);
+    }
+    begin = i;
+  }
+  return out;
 }
 
 Schedule RefineSchedule(const Schedule& schedule, int first_round) {

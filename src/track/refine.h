@@ -15,6 +15,7 @@
 // average. Poses: metres / degrees (body/model.h layout).
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "body/model.h"
@@ -55,6 +56,16 @@ struct RefineOptions {
   // a backward sweep enters the same stretch from the other side
   // (docs/track.md, session 9). 0: none.
   int sweeps = 1;
+  // In every pass, the first and the last frame of each run of >= 3
+  // consecutive frames are also searched from the linear extrapolation of
+  // their two inner neighbours (PredictPose: the start the forward pass, or
+  // a backward sweep, gives them), the lower-scoring estimate kept. Without
+  // it they start from their own estimate only, and the sequence's last
+  // frame, where a backward sweep begins, never gets a start from its
+  // neighbours (docs/track.md, session 15: a tuck jump's refined joint
+  // centres 3.0 / 14.8 -> 2.5 / 10.5 mm, the half-twisting somersault's
+  // unchanged).
+  bool extrapolate_ends = false;
   // Applied to the written rows after the refinements (track/split.h);
   // default (session): DefaultSplit; no turns: none.
   LongAxisSplit split;
@@ -69,6 +80,13 @@ struct RefineOptions {
   // when it scores lower. generations = 0: off.
   RootSearchOptions root_search;
 };
+
+// The extrapolated start of each row that is the first or the last of a run
+// of >= 3 consecutive frames (PredictPose from its two inner neighbours, in
+// `space`); nullopt for the other rows. RefineOptions::extrapolate_ends.
+std::vector<std::optional<body::Pose>> EndStarts(const body::BodyModel& model, const std::vector<int>& frames,
+                                                 const std::vector<body::Pose>& poses,
+                                                 PredictionSpace space = PredictionSpace::kAngles);
 
 // Start of each frame in one pass: frames with both neighbours in the
 // sequence start midway between them (MidwayPose in `space`: by default

@@ -300,6 +300,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   nlohmann::json header = JournalHeader(s, in, source, rows, passes, variants, options.skip_unchanged);
   header["sweeps"] = sweeps;
   header["repeats"] = repeats;
+  header["extrapolate_ends"] = s.refine.extrapolate_ends;
   const bool resume = options.resume && fs::exists(journal_path);
   if (options.resume && !resume) Warn(options.warn, {journal_path + ": no journal to resume; refining from the first pass"});
   if (!resume) KeepEarlierRun(out);
@@ -316,6 +317,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
                            {"smoothness", variants},
                            {"sweeps", sweeps},
                            {"repeats", repeats},
+                           {"extrapolate_ends", s.refine.extrapolate_ends},
                            {"split", SplitJson(s)},
                            {"root_search", {{"generations", s.refine.root_search.generations},
                                             {"population", s.refine.root_search.population},
@@ -456,6 +458,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
       // not searched: the search is deterministic, so it would end where it
       // ended last time, which its estimate already is or beats.
       std::vector<body::Pose> previous_starts;
+      std::vector<std::optional<body::Pose>> previous_end_starts;  // refine.extrapolate_ends
       for (int pass = 1; pass <= passes; ++pass) {
         if (stop_requested()) {
           summary.interrupted = true;
@@ -466,6 +469,14 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
         std::vector<bool> search(rows, true);
         if (options.skip_unchanged)
           for (std::size_t i = 0; i < previous_starts.size(); ++i) search[i] = starts[i].dof != previous_starts[i].dof;
+        // The ends' second start (refine.extrapolate_ends), skipped likewise when it is the same again.
+        const std::vector<std::optional<body::Pose>> end_starts =
+            s.refine.extrapolate_ends ? EndStarts(s.model, frames, cur.poses, s.prediction.space)
+                                      : std::vector<std::optional<body::Pose>>(rows);
+        std::vector<bool> search_end(rows, false);
+        for (std::size_t i = 0; i < rows; ++i)
+          search_end[i] = end_starts[i] && !(options.skip_unchanged && i < previous_end_starts.size() &&
+                                            previous_end_starts[i] && previous_end_starts[i]->dof == end_starts[i]->dof);
         PassState st{cur};
         FramePrefetcher prefetch(in, frames.empty() ? 0 : frames.back() + 1);
         for (std::size_t i = 0; i < rows; ++i) {
@@ -475,16 +486,28 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
           r.result.pose = cur.poses[i];
           r.result.score = r.previous_score = cur.scores[i];
           r.result.sensitivity = cur.sensitivity[i];
-          if (search[i]) {
+          if (search[i] || search_end[i]) {
             std::size_t later = i + 1;  // the next frame searched: read ahead
-            while (later < rows && !search[later]) ++later;
+            while (later < rows && !search[later] && !search_end[later]) ++later;
             engine.engine->SetImages(prefetch.Get(frames[i], later < rows ? frames[later] : -1));
+          }
+          if (search[i]) {
             TrackOptions frame_track = track;
             if (smoothness > 0 && BetweenNeighbours(frames, i))  // pulled towards the neighbours' mean, its start
               frame_track.score.prior = SmoothnessPrior(s.model, starts[i], smoothness);
             r = RefineFrame(*engine.engine, s.model, schedule, starts[i], cur.poses[i], frame_track);
           }
-          record(static_cast<int>(v), pass, i, search[i], r, st);
+          if (search_end[i]) {  // an end (no neighbours' mean, no prior): also from the extrapolation
+            RefinedFrame e = RefineFrame(*engine.engine, s.model, schedule, *end_starts[i], r.result.pose, track);
+            e.improved = e.improved || r.improved;
+            e.previous_score = r.previous_score;
+            if (search[i]) {
+              e.result.evaluations += r.result.evaluations;
+              e.result.wall_s += r.result.wall_s;
+            }
+            r = std::move(e);
+          }
+          record(static_cast<int>(v), pass, i, search[i] || search_end[i], r, st);
           if (options.progress)
             options.progress({sweeps + pass_number, total_passes, static_cast<int>(i) + 1, static_cast<int>(rows),
                               SecondsSince(start_time)});
@@ -495,6 +518,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
         }
         if (summary.interrupted) break;
         previous_starts = starts;
+        previous_end_starts = end_starts;
         cur = std::move(st.next);
         json["passes"].push_back({{"pass", pass_number},
                                   {"refinement", v},

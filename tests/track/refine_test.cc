@@ -42,6 +42,31 @@ TEST_CASE("refine starts: the neighbours' mean inside a run, the ends as they ar
   CHECK_THROWS_AS(RefineStarts(model, {body::Pose{{1.0}}}), InvalidArgument);
 }
 
+TEST_CASE("refine end starts: each run's first and last frame extrapolated from its two inner neighbours") {
+  const body::BodyModel& model = AdultModel();
+  // Frames 0-3 and 7-9 (a gap), then 12-13 (too short to extrapolate).
+  const std::vector<int> frames = {0, 1, 2, 3, 7, 8, 9, 12, 13};
+  std::vector<body::Pose> poses(frames.size(), body::ZeroPose(model));
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    poses[i].dof[At("root_x")] = 0.1 * frames[i];
+    poses[i].dof[At("l_shoulder_abduction")] = 10.0 * (i % 4);  // not linear: the own value differs
+  }
+  const std::vector<std::optional<body::Pose>> e = EndStarts(model, frames, poses);
+  REQUIRE(e.size() == frames.size());
+  for (std::size_t i : {1u, 2u, 5u, 7u, 8u}) CHECK_FALSE(e[i].has_value());
+  for (std::size_t i : {0u, 3u, 4u, 6u}) REQUIRE(e[i].has_value());
+  // 2 p[1] - p[2] and 2 p[n-2] - p[n-3] within each run.
+  CHECK(e[0]->dof[At("root_x")] == Approx(0.0).margin(1e-12));
+  CHECK(e[0]->dof[At("l_shoulder_abduction")] == Approx(2 * 10.0 - 20.0).margin(1e-12));
+  CHECK(e[3]->dof[At("l_shoulder_abduction")] == Approx(2 * 20.0 - 10.0));
+  CHECK(e[3]->dof[At("root_x")] == Approx(0.3));
+  CHECK(e[4]->dof[At("l_shoulder_abduction")] == Approx(2 * 10.0 - 20.0).margin(1e-12));
+  CHECK(e[6]->dof[At("l_shoulder_abduction")] == Approx(2 * 10.0 - 0.0));
+  CHECK(e[6]->dof[At("root_x")] == Approx(0.9));
+  CHECK(EndStarts(model, {}, {}).empty());
+  CHECK_THROWS_AS(EndStarts(model, {0, 1}, {poses[0]}), InvalidArgument);
+}
+
 TEST_CASE("refine schedule: the rounds from first_round on") {
   const Schedule full = DefaultSchedule(AdultModel());
   const Schedule s = RefineSchedule(full, 1);

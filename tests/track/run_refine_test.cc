@@ -447,6 +447,34 @@ TEST_CASE("refine's sweeps: rows tracked again, backward then forward, each from
     }
     CHECK(pass["frames"][2]["improved"].get<bool>());  // frame 0 found again
   }
+  {  // Frame 2 lost, no sweep: a refinement pass starts the last row from its
+     // own estimate and leaves it lost; with refine.extrapolate_ends it also
+     // searches it from frames 0 and 1 (2 p[1] - p[0]) and finds it.
+    RefineRunOptions pass_only;
+    pass_only.passes = 1;
+    pass_only.smoothness = {0.0};
+    pass_only.sweeps = 0;
+    pass_only.dir = track_losing("ends_off", 2);
+    RunRefine(s, pass_only);
+    CHECK(root_x_error(pass_only.dir, 2) > 0.3);
+    Session ends = s;
+    ends.refine.extrapolate_ends = true;
+    pass_only.dir = track_losing("ends_on", 2);
+    const RefineSummary rs = RunRefine(ends, pass_only);
+    CHECK(rs.improved.at(0) >= 1);
+    CHECK(root_x_error(pass_only.dir, 2) < 0.01);
+    const nlohmann::json ej = nlohmann::json::parse(ReadFile(pass_only.dir + "/refined/summary.json"));
+    CHECK(ej["settings"]["extrapolate_ends"].get<bool>());
+    const nlohmann::json& last = ej["passes"][0]["frames"][2];
+    CHECK(last["searched"].get<bool>());
+    CHECK(last["improved"].get<bool>());
+    CHECK(last["score"].get<double>() < last["previous_score"].get<double>());
+    // What decides the results is in the journal's header: a resume with
+    // the option changed is refused.
+    RefineRunOptions resume = pass_only;
+    resume.resume = true;
+    CHECK_THROWS_WITH(RunRefine(s, resume), Catch::Matchers::Contains("extrapolate_ends"));
+  }
   // Frame 2 lost: the backward sweep starts there, from its own estimate, and
   // leaves it lost; the second sweep, forward, starts it from frames 0 and 1.
   RefineRunOptions one = ro;
