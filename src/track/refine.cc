@@ -27,18 +27,25 @@ std::vector<std::optional<body::Pose>> EndStarts(const body::BodyModel& model, c
                           " poses");
   std::vector<std::optional<body::Pose>> out(poses.size());
   const PredictionOptions options{space};
+  for (const auto& [begin, end] : ConsecutiveRuns(frames)) {
+    if (end - begin < 3) continue;
+    const std::vector<body::Pose> towards_first = {poses[begin + 2], poses[begin + 1]};
+    const std::vector<body::Pose> towards_last = {poses[end - 3], poses[end - 2]};
+    out[begin] = PredictPose(model, towards_first, poses[begin], options);
+    out[end - 1] = PredictPose(model, towards_last, poses[end - 1], options);
+  }
+  return out;
+}
+
+std::vector<std::pair<std::size_t, std::size_t>> ConsecutiveRuns(const std::vector<int>& frames) {
+  std::vector<std::pair<std::size_t, std::size_t>> runs;
   std::size_t begin = 0;
   for (std::size_t i = 1; i <= frames.size(); ++i) {
     if (i < frames.size() && frames[i] == frames[i - 1] + 1) continue;
-    if (i - begin >= 3) {  // the run [begin, i)
-      const std::vector<body::Pose> towards_first = {poses[begin + 2], poses[begin + 1]};
-      const std::vector<body::Pose> towards_last = {poses[i - 3], poses[i - 2]};
-      out[begin] = PredictPose(model, towards_first, poses[begin], options);
-      out[i - 1] = PredictPose(model, towards_last, poses[i - 1], options);
-    }
+    runs.emplace_back(begin, i);
     begin = i;
   }
-  return out;
+  return runs;
 }
 
 Schedule RefineSchedule(const Schedule& schedule, int first_round) {

@@ -15,7 +15,9 @@
 // average. Poses: metres / degrees (body/model.h layout).
 #pragma once
 
+#include <cstddef>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "body/model.h"
@@ -80,6 +82,10 @@ struct RefineOptions {
   // when it scores lower. generations = 0: off.
   RootSearchOptions root_search;
 };
+
+// The runs of consecutive frame numbers in `frames` (ascending rows), as row
+// ranges [first, second), in order: {0, 1, 2, 5, 6} -> [0, 3), [3, 5).
+std::vector<std::pair<std::size_t, std::size_t>> ConsecutiveRuns(const std::vector<int>& frames);
 
 // The extrapolated start of each row that is the first or the last of a run
 // of >= 3 consecutive frames (PredictPose from its two inner neighbours, in

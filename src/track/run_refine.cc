@@ -34,13 +34,10 @@ using Clock = std::chrono::steady_clock;
 std::vector<body::Pose> PassStarts(const body::BodyModel& model, const std::vector<int>& frames,
                                    const std::vector<body::Pose>& poses, PredictionSpace space) {
   std::vector<body::Pose> starts;
-  std::size_t begin = 0;
-  for (std::size_t i = 1; i <= frames.size(); ++i) {
-    if (i < frames.size() && frames[i] == frames[i - 1] + 1) continue;
+  for (const auto& [begin, end] : ConsecutiveRuns(frames)) {
     const std::vector<body::Pose> run(poses.begin() + static_cast<std::ptrdiff_t>(begin),
-                                      poses.begin() + static_cast<std::ptrdiff_t>(i));
+                                      poses.begin() + static_cast<std::ptrdiff_t>(end));
     for (body::Pose& p : RefineStarts(model, run, space)) starts.push_back(std::move(p));
-    begin = i;
   }
   return starts;
 }
