@@ -98,6 +98,9 @@ Parsed Parse(const std::string& path, const std::string& content) {
     const auto [ptr, err] = std::from_chars(frame_text.data(), frame_text.data() + frame_text.size(), row.frame);
     if (frame_text.empty() || err != std::errc() || ptr != frame_text.data() + frame_text.size())
       throw InputError(path, Where(line_number, 1, "frame"), "'" + std::string(frame_text) + "' is not an integer");
+    if (row.frame < 0)
+      throw InputError(path, Where(line_number, 1, "frame"),
+                       "frame " + std::to_string(row.frame) + " is negative (frames are 0-based indices)");
     if (!parsed.table.rows.empty() && row.frame <= parsed.table.rows.back().frame)
       throw InputError(path, Where(line_number, 1, "frame"),
                        "frame " + std::to_string(row.frame) + " does not follow frame " +

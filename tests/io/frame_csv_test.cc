@@ -77,6 +77,8 @@ TEST_CASE("malformed tables name file, line and column") {
   CHECK_THROWS_WITH(ReadFrameCsv(p), p + ": line 2: 2 fields, expected 3 as in the header");
   testing::WriteText(p, "frame,time,x\n0.5,0,1\n");
   CHECK_THROWS_WITH(ReadFrameCsv(p), p + ": line 2 column 1 (frame): '0.5' is not an integer");
+  testing::WriteText(p, "frame,time,x\n-1,0,1\n");
+  CHECK_THROWS_WITH(ReadFrameCsv(p), p + ": line 2 column 1 (frame): frame -1 is negative (frames are 0-based indices)");
   testing::WriteText(p, "frame,time,x\n1,0,1\n1,0,1\n");
   CHECK_THROWS_WITH(ReadFrameCsv(p), p + ": line 3 column 1 (frame): frame 1 does not follow frame 1");
   testing::WriteText(p, "time,frame,x\n");
