@@ -1,5 +1,6 @@
 #include "track/run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -177,6 +178,38 @@ ResumeState PrepareResume(const Session& s, const std::string& out, const std::f
   return state;
 }
 
+// What an earlier track left in `out` that a fresh run would overwrite or
+// make stale: its CSVs and summary, its refinement (refined/), its montages
+// (montage_*.avi and the PNG fallback folders montage_*_png) and its
+// per-view PNGs (images/<camera>/NNNNNN_model.png, _target.png). Other
+// files, such as inputs kept in the same folder, are not named.
+std::vector<std::string> EarlierTrackEntries(const std::string& out, const SessionInputs& in) {
+  std::vector<std::string> entries = {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json", "refined"};
+  std::error_code ec;
+  auto names_in = [&](const fs::path& dir) {
+    std::vector<std::string> names;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) names.push_back(it->path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  };
+  auto ends_with = [](const std::string& s, const std::string& tail) {
+    return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  for (const std::string& name : names_in(out))
+    if (name.rfind("montage_", 0) == 0 && (ends_with(name, ".avi") || (ends_with(name, "_png") && fs::is_directory(fs::path(out) / name, ec))))
+      entries.push_back(name);
+  for (const camera::Camera& c : in.cameras()) {
+    const fs::path dir = fs::path(out) / "images" / c.name;
+    if (!fs::is_directory(dir, ec)) continue;
+    for (const std::string& name : names_in(dir)) {
+      const bool ours = name.size() > 6 && std::all_of(name.begin(), name.begin() + 6, [](char ch) { return ch >= '0' && ch <= '9'; }) &&
+                        (name.substr(6) == "_model.png" || name.substr(6) == "_target.png");
+      if (ours) entries.push_back((fs::path("images") / c.name / name).string());
+    }
+  }
+  return entries;
+}
+
 // Writes the per-view PNGs and montage frames of one finished frame.
 class ImageOutputs {
  public:
@@ -270,6 +303,8 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
   summary.device = engine.engine->name();
 
   resume.Cut();  // nothing left to fail before the first frame but the writers
+  // A fresh run keeps an earlier one's results in previous/ rather than overwriting them.
+  if (!options.resume) KeepEarlierResults(out, EarlierTrackEntries(out, in), "earlier track");
   const auto mode = options.resume ? io::FrameCsvWriter::Mode::kAppend : io::FrameCsvWriter::Mode::kCreate;
   io::PoseCsvWriter pose_csv(pose_path, body::DofNames(s.model), mode);
   io::JointsCsvWriter joints_csv(joints_path, body::PointNames(s.model), mode);

@@ -239,17 +239,8 @@ RowChange SearchRootRow(const Session& s, Objective& objective, const body::Pose
 // no results (a run stopped before its first pass left only a journal:
 // previous/ keeps the last run that finished a pass).
 void KeepEarlierRun(const fs::path& out) {
-  const std::vector<std::string> names = {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json", "journal.jsonl"};
-  std::error_code ec;
-  if (!fs::exists(out / "pose.csv", ec) && !fs::exists(out / "summary.json", ec)) return;
-  const fs::path previous = out / "previous";
-  fs::remove_all(previous, ec);
-  CreateFolder(previous.string(), "folder for the earlier refinement");
-  for (const std::string& name : names)
-    if (fs::exists(out / name, ec)) {
-      fs::rename(out / name, previous / name, ec);
-      if (ec) throw InputError((out / name).string(), "", "cannot move it to " + previous.string() + ": " + ec.message());
-    }
+  run_support::KeepEarlierResults(out.string(), {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json", "journal.jsonl"},
+                     "earlier refinement");
 }
 
 }  // namespace

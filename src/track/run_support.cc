@@ -1,6 +1,9 @@
 #include "track/run_support.h"
 
+#include <filesystem>
+
 #include "core/error.h"
+#include "core/folder.h"
 #include "engine/cpu_engine.h"
 #include "engine/gpu_engine.h"
 
@@ -32,6 +35,24 @@ io::FrameRange Range(const std::string& text, int frame_count, const std::string
     return io::ParseFrameRange(text, frame_count);
   } catch (const InvalidArgument& e) {
     throw InputError(file, key, e.what());
+  }
+}
+
+void KeepEarlierResults(const std::string& out, const std::vector<std::string>& entries, const std::string& what) {
+  namespace fs = std::filesystem;
+  const fs::path dir(out);
+  std::error_code ec;
+  if (!fs::exists(dir / "pose.csv", ec) && !fs::exists(dir / "summary.json", ec)) return;
+  const fs::path previous = dir / "previous";
+  fs::remove_all(previous, ec);
+  if (ec) throw InputError(previous.string(), "", "cannot remove it to keep the " + what + ": " + ec.message());
+  CreateFolder(previous.string(), "folder for the " + what);
+  for (const std::string& entry : entries) {
+    if (!fs::exists(dir / entry, ec)) continue;
+    const fs::path to = previous / entry;
+    if (to.has_parent_path() && to.parent_path() != previous) CreateFolder(to.parent_path().string(), "folder for the " + what);
+    fs::rename(dir / entry, to, ec);
+    if (ec) throw InputError((dir / entry).string(), "", "cannot move it to " + to.string() + ": " + ec.message());
   }
 }
 

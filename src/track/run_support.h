@@ -104,6 +104,15 @@ const char* FieldsName(const Session& s);
 // background (resolved paths, as the session gives them).
 nlohmann::json CamerasJson(const Session& s, const SessionInputs& in);
 
+// Moves an earlier run's results out of the way before a fresh run writes
+// its own: each of `entries` (paths relative to `out`, files or folders)
+// that exists is renamed to out/previous/<entry>, after out/previous/ and
+// what it held are removed. Nothing moves, and previous/ stays, when `out`
+// holds neither pose.csv nor summary.json (no earlier results). `what`
+// names the folder in errors ("earlier track"). Throws InputError naming
+// the entry when a move fails.
+void KeepEarlierResults(const std::string& out, const std::vector<std::string>& entries, const std::string& what);
+
 // Passes each line to `warn` (which may be empty).
 void Warn(const std::function<void(const std::string&)>& warn, const std::vector<std::string>& lines);
 

@@ -161,6 +161,37 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
     CHECK(ReadAll(part + "/joints.csv") == ReadAll(full + "/joints.csv"));
     CHECK(ReadAll(part + "/sensitivity.csv") == ReadAll(full + "/sensitivity.csv"));
   }
+  SECTION("a fresh run into a finished track's folder keeps the earlier one in previous/") {
+    const std::string again = dir.File("again");
+    fs::copy(full, again, fs::copy_options::recursive);
+    fs::create_directories(again + "/refined");
+    std::ofstream(again + "/refined/pose.csv") << "its refinement\n";
+    std::ofstream(again + "/notes.txt") << "the user's\n";
+    std::ofstream(again + "/images/side/input.png") << "not the track's\n";
+    std::vector<std::string> earlier;  // the finished track's files, relative to its folder
+    for (const auto& e : fs::recursive_directory_iterator(full))
+      if (e.is_regular_file()) earlier.push_back(fs::relative(e.path(), full).string());
+    REQUIRE(earlier.size() > 6);
+    CHECK(Run(s, again, "0:1").frames == 1);
+    for (const std::string& f : earlier) {
+      INFO(f);
+      CHECK(ReadAll(again + "/previous/" + f) == ReadAll(full + "/" + f));
+    }
+    CHECK(ReadAll(again + "/previous/refined/pose.csv") == "its refinement\n");
+    CHECK_FALSE(fs::exists(again + "/refined"));
+    CHECK(ReadAll(again + "/notes.txt") == "the user's\n");  // not the track's: left in place
+    CHECK(ReadAll(again + "/images/side/input.png") == "not the track's\n");
+    CHECK_FALSE(fs::exists(again + "/images/side/000001_model.png"));  // this run writes frame 1's PNGs only
+    CHECK(io::ReadPoseCsv(again + "/pose.csv").rows.size() == 1);
+    // Another fresh run replaces previous/ with the run before it.
+    CHECK(Run(s, again, "0:1").frames == 1);
+    CHECK(io::ReadPoseCsv(again + "/previous/pose.csv").rows.size() == 1);
+    CHECK_FALSE(fs::exists(again + "/previous/refined"));
+    // A resumed run moves nothing.
+    CHECK(Run(s, again, "0:2", true).frames == 1);
+    CHECK(io::ReadPoseCsv(again + "/previous/pose.csv").rows.size() == 1);
+    CHECK(ReadAll(again + "/pose.csv") == ReadAll(full + "/pose.csv"));
+  }
   SECTION("output.sensitivity = false: no sensitivity.csv, the same track") {
     Session plain = s;
     plain.output.sensitivity = false;
