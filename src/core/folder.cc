@@ -16,4 +16,10 @@ void CreateFolder(const std::string& path, const std::string& field) {
   throw InputError(path, field, "cannot create the folder: " + reason);
 }
 
+void RefuseIfPresent(const std::string& path, const std::string& name, const std::string& field, const std::string& why) {
+  std::error_code ec;
+  const std::filesystem::path file = std::filesystem::path(path) / name;
+  if (std::filesystem::exists(file, ec)) throw InputError(file.string(), field, why);
+}
+
 }  // namespace ellitrack

@@ -12,4 +12,10 @@ namespace ellitrack {
 // is refused the same way.
 void CreateFolder(const std::string& path, const std::string& field);
 
+// Refuses an output folder that holds another command's results, before
+// anything is written there: throws InputError "<path>/<name>: <field>:
+// <why>" when `path`/`name` exists (e.g. synth's truth.csv in a folder given
+// to `track --out`, whose joints.csv would replace the truth's).
+void RefuseIfPresent(const std::string& path, const std::string& name, const std::string& field, const std::string& why);
+
 }  // namespace ellitrack

@@ -1,5 +1,6 @@
 #include "synth/synth.h"
 
+#include <algorithm>
 #include <cmath>
 #include <charconv>
 #include <cstdio>
@@ -94,6 +95,23 @@ SynthResult WriteSynthSequence(const Scene& scene, const body::BodyModel& model,
   } catch (const InputError& e) {
     throw InputError(scene.file, "camera", std::string("makes an unusable calibration (") + e.what() + ")");
   }
+  // A camera that sees none of the first frame's joint centres would get an
+  // empty digitised file, which the session it writes cannot start from.
+  const std::vector<glm::dvec3> first = body::JointCentres(model, motion.poses[static_cast<std::size_t>(range.begin)]);
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    const camera::Camera& cam = cameras[i];
+    const bool sees_one = std::any_of(first.begin(), first.end(), [&](const glm::dvec3& x) {
+      const std::optional<glm::dvec2> uv = camera::Project(cam, x);
+      return uv && uv->x >= -0.5 && uv->y >= -0.5 && uv->x <= cam.width - 0.5 && uv->y <= cam.height - 0.5;
+    });
+    if (!sees_one)
+      throw InputError(scene.file, "camera[" + std::to_string(i) + "] (" + cam.name + ")",
+                       "sees none of the body's joint centres in the first frame (motion row " +
+                           std::to_string(range.begin) + "): aim it at the body");
+  }
+  RefuseIfPresent(dir, "summary.json", "--out",
+                  "the folder holds a track's results, which the synthetic sequence would mix with: synthesise into "
+                  "another folder");
   const std::vector<engine::View> views = SceneViews(scene);
   std::vector<std::string> folders = {"background", "digitised"};
   for (const SceneCamera& c : scene.cameras) folders.push_back(c.name);
@@ -113,7 +131,6 @@ SynthResult WriteSynthSequence(const Scene& scene, const body::BodyModel& model,
     io::WritePng((fs::path(dir) / "background" / (cameras[i].name + ".png")).string(),
                  ApplySensor(backgrounds[i], options.sensor, MixSeed(options.seed, 0xFFFFFFFFu, cam)));
   }
-  const std::vector<glm::dvec3> first = body::JointCentres(model, motion.poses[static_cast<std::size_t>(range.begin)]);
   for (std::size_t i = 0; i < cameras.size(); ++i)
     WriteDigitised((fs::path(dir) / "digitised" / (cameras[i].name + ".csv")).string(), cameras[i], point_names,
                    first, options.digitise_noise_px, MixSeed(options.seed, 0xFFFFFFFEu, static_cast<std::uint32_t>(i)));

@@ -276,7 +276,11 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
   std::optional<io::FrameRange> images;
   if (!s.output.images.empty()) images = Range(s.output.images, in.frame_count(), s.file, "output.images");
   const std::string out = options.out_dir.empty() ? s.output.folder : options.out_dir;
-  CreateFolder(out, options.out_dir.empty() ? "output.folder of " + s.file : "--out");
+  const std::string out_field = options.out_dir.empty() ? "output.folder of " + s.file : "--out";
+  RefuseIfPresent(out, "truth.csv", out_field,
+                  "the folder holds a synthetic truth (ellitrack synth), whose joints.csv the track would replace: "
+                  "track into another folder");
+  CreateFolder(out, out_field);
   const std::string pose_path = (fs::path(out) / "pose.csv").string();
   const std::string joints_path = (fs::path(out) / "joints.csv").string();
   const std::string summary_path = (fs::path(out) / "summary.json").string();
@@ -392,6 +396,16 @@ int RunRender(const Session& s, const std::string& pose_csv, const std::string& 
   if (wanted == 0)
     throw InputError(pose_csv, "", "no row for the frames " + std::to_string(range.begin) + ".." +
                                        std::to_string(range.end - 1) + ": nothing to draw");
+  // Its pose.csv and joints.csv would replace another command's results.
+  RefuseIfPresent(out_dir, "summary.json", "--out",
+                  "the folder holds a track's results, whose pose.csv and joints.csv the render would replace: "
+                  "render into another folder");
+  RefuseIfPresent(out_dir, "truth.csv", "--out",
+                  "the folder holds a synthetic truth (ellitrack synth), whose joints.csv the render would replace: "
+                  "render into another folder");
+  std::error_code ec;
+  if (fs::equivalent(pose_csv, fs::path(out_dir) / "pose.csv", ec))
+    throw InputError(pose_csv, "--out", "the render's pose.csv would replace its own input: render into another folder");
   EngineHolder engine = MakeEngine(device);
   engine.engine->SetScene(in.views(), SessionLighting(s, in.cameras()));
   CreateFolder(out_dir, "--out");

@@ -1,6 +1,7 @@
 #include "synth/synth.h"
 
 #include <filesystem>
+#include <fstream>
 
 #include <catch2/catch.hpp>
 
@@ -101,6 +102,19 @@ TEST_CASE("writer errors") {
                     Catch::Matchers::Contains(tiny.file + ": camera: makes an unusable calibration") &&
                         Catch::Matchers::Contains("focal"));
   CHECK_FALSE(std::filesystem::exists(options.out_dir));
+  // A camera aimed away from the body (its digitised file would be empty).
+  Scene away = testing::PaperScene(0.125);
+  away.cameras[1].look_at = away.cameras[1].position + (away.cameras[1].position - away.cameras[1].look_at);
+  CHECK_THROWS_WITH(WriteSynthSequence(away, testing::Adult(), motion, options),
+                    away.file + ": camera[1] (" + away.cameras[1].name +
+                        "): sees none of the body's joint centres in the first frame (motion row 0): aim it at the body");
+  CHECK_FALSE(std::filesystem::exists(options.out_dir));
+  // A folder holding a track's results.
+  std::filesystem::create_directories(options.out_dir);
+  std::ofstream(options.out_dir + "/summary.json") << "{}";
+  CHECK_THROWS_WITH(WriteSynthSequence(testing::PaperScene(0.125), testing::Adult(), motion, options),
+                    Catch::Matchers::StartsWith(options.out_dir + "/summary.json: --out: the folder holds a track's results"));
+  CHECK_FALSE(std::filesystem::exists(options.out_dir + "/truth.csv"));
 }
 
 }  // namespace

@@ -241,6 +241,27 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
     for (std::size_t k = 0; k < joints.rows[0].centres.size(); ++k)
       CHECK(glm::distance(joints.rows[0].centres[k], tracked_joints.rows[1].centres[k]) < 1e-4);
   }
+  SECTION("render and track refuse a folder whose results they would replace") {
+    using Catch::Matchers::Contains;
+    using Catch::Matchers::StartsWith;
+    const std::string before = ReadAll(full + "/pose.csv");
+    CHECK_THROWS_WITH(RunRender(s, full + "/pose.csv", full, "1:2", "", {}),
+                      StartsWith(full + "/summary.json: --out: the folder holds a track's results"));
+    CHECK(ReadAll(full + "/pose.csv") == before);
+    const std::string out = dir.File("render_twice");
+    CHECK(RunRender(s, full + "/pose.csv", out, "1:2", "", {}) == 1);
+    CHECK(RunRender(s, full + "/pose.csv", out, "0:1", "", {}) == 1);  // its own folder again: fine
+    CHECK_THROWS_WITH(RunRender(s, out + "/pose.csv", out, "", "", {}), Contains("would replace its own input"));
+    CHECK(io::ReadPoseCsv(out + "/pose.csv").rows.size() == 1);
+    const std::string synth = dir.File("synth_like");
+    fs::create_directories(synth);
+    testing::WriteText(synth + "/truth.csv", "the truth\n");
+    testing::WriteText(synth + "/joints.csv", "its joints\n");
+    CHECK_THROWS_WITH(Run(s, synth, "0:1"), StartsWith(synth + "/truth.csv: --out: the folder holds a synthetic truth"));
+    CHECK_THROWS_WITH(RunRender(s, full + "/pose.csv", synth, "1:2", "", {}), Contains("holds a synthetic truth"));
+    CHECK(ReadAll(synth + "/joints.csv") == "its joints\n");
+    CHECK_FALSE(fs::exists(synth + "/pose.csv"));
+  }
 }
 
 TEST_CASE("run errors: a missing frame, an unreadable frame, a resume gap") {
