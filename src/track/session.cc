@@ -60,11 +60,25 @@ void ParseInitial(const Fields& f, Session& s) {
 
 void ParseScore(const Fields& f, Session& s) {
   f.CheckKeys({"rgb", "norm", "background", "uncovered_cost"});
-  s.score.weights.rgb = f.NonNegative("rgb", s.score.weights.rgb);
-  s.score.weights.norm = f.NonNegative("norm", s.score.weights.norm);
+  // Weights are relative (the defaults 1); the bound keeps sums of a frame's
+  // pixels (~1e5 units) far from overflowing a double into inf and NaN.
+  constexpr double kMaxWeight = 1000.0;
+  auto weight = [&](const std::string& key, double fallback) {
+    const double v = f.NonNegative(key, fallback);
+    if (v > kMaxWeight) f.Fail(key, "must be <= 1000 (weights are relative; the default is 1)");
+    return v;
+  };
+  s.score.weights.rgb = weight("rgb", s.score.weights.rgb);
+  s.score.weights.norm = weight("norm", s.score.weights.norm);
   if (s.score.weights.rgb == 0 && s.score.weights.norm == 0)
     f.Fail("rgb", "rgb and norm are both 0: the score would compare nothing");
   s.score.uncovered_cost = f.NonNegative("uncovered_cost", s.score.uncovered_cost);
+  // A pixel's weighted difference is at most 3 rgb + 2 norm: above that,
+  // covering any pixel would pay off whatever its colour.
+  const double largest = 3.0 * s.score.weights.rgb + 2.0 * s.score.weights.norm;
+  if (s.score.uncovered_cost > largest)
+    f.Fail("uncovered_cost", "must be <= 3 rgb + 2 norm (" + track::ShortestDouble(largest) +
+                                 "), a pixel's largest weighted difference");
   s.background = f.Bool("background");
   bool all = true;
   for (const SessionCamera& c : s.cameras) all = all && !c.background.empty();

@@ -252,6 +252,12 @@ TEST_CASE("session numbers must be finite: nan and inf are refused for every key
              Contains("track.stage[0].step_m: must be a finite number"));
   CHECK_THAT(ParseError(kMinimal + "[refine]\nsmoothness = [0, inf]\n"), Contains("refine.smoothness: must hold finite numbers"));
   CHECK(Parse(kMinimal + "[score]\nrgb = 2.5\n").score.weights.rgb == 2.5);  // finite numbers still pass
+  CHECK_THAT(ParseError(kMinimal + "[score]\nrgb = 1e308\n"), Contains("session.toml: score.rgb: must be <= 1000"));
+  CHECK_THAT(ParseError(kMinimal + "[score]\nnorm = 1001\n"), Contains("session.toml: score.norm: must be <= 1000"));
+  CHECK(Parse(kMinimal + "[score]\nrgb = 1000\n").score.weights.rgb == 1000.0);
+  CHECK_THAT(ParseError(kMinimal + "[score]\nuncovered_cost = 5.5\n"),
+             Contains("session.toml: score.uncovered_cost: must be <= 3 rgb + 2 norm (5)"));
+  CHECK(Parse(kMinimal + "[score]\nuncovered_cost = 5\n").score.uncovered_cost == 5.0);
   CHECK_THAT(ParseError(kMinimal + "[score]\nrgb = 0\nnorm = 0\n"),
              Contains("session.toml: score.rgb: rgb and norm are both 0: the score would compare nothing"));
   CHECK(Parse(kMinimal + "[score]\nrgb = 0\n").score.weights.rgb == 0.0);  // one of them is enough
