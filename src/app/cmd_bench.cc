@@ -16,11 +16,9 @@ void AddBenchCommand(CLI::App& app) {
   auto args = std::make_shared<Args>();
   cmd->add_flag("--json", args->json, "Print the figures as JSON");
   cmd->add_option("--device", args->device, "Vulkan device name substring (else ELLITRACK_DEVICE, else default)");
-  cmd->add_option("--batches", args->options.batch_sizes, "Batch sizes")->delimiter(',')->check(CLI::Range(1, 1 << 20));
-  cmd->add_option("--brute-force-batches", args->options.brute_force_batch_sizes,
-                  "Batch sizes also timed without culling (the coverage tests' own rate; 0: none)")
-      ->delimiter(',')
-      ->check(CLI::Range(0, 1 << 20));
+  AddNumberList(cmd, "--batches", args->options.batch_sizes, "Batch sizes", 1, 1 << 20);
+  AddNumberList(cmd, "--brute-force-batches", args->options.brute_force_batch_sizes,
+                "Batch sizes also timed without culling (the coverage tests' own rate; 0: none)", 0, 1 << 20);
   cmd->add_option("--seconds", args->options.min_seconds, "Minimum seconds timed per configuration")
       ->check(FiniteRange(0.0, 3600.0));
   cmd->add_option("--width", args->options.width, "Image width, pixels")->check(CLI::Range(8, 16384));

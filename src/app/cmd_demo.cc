@@ -160,7 +160,8 @@ void Run(const DemoArgs& a) {
                   refinements, passes, session.refine.repeats);
     std::printf(") -> %s/refined\n", ro.out_dir.c_str());
   }
-  const track::RefineSummary refined = track::RunRefine(session, rr);
+  track::RefineSummary refined;  // none with --passes 0 --sweeps 0: the forward pass alone
+  if (passes > 0 || sweeps > 0) refined = track::RunRefine(session, rr);
   for (const std::string& m : refined.validation_messages) PrintWarning("Vulkan validation: " + m);
 
   // 4. Compare with the truth: the forward pass and the refined result.
@@ -260,10 +261,8 @@ void AddDemoCommand(CLI::App& app) {
   cmd->add_option("--blur", args->blur, "Gaussian blur sigma, pixels (default 0.5)");
   cmd->add_option("--passes", args->passes, "Refinement passes (default: the session's refine.passes; 0: none)")
       ->check(CLI::Range(0, 100));
-  cmd->add_option("--smoothness", args->smoothness,
-                  "Refinements' smoothness weights, comma-separated (default: the session's refine.smoothness)")
-      ->delimiter(',')
-      ->check(FiniteRange(0.0, 1e9));
+  AddNumberList(cmd, "--smoothness", args->smoothness,
+                "Refinements' smoothness weights (default: the session's refine.smoothness)", 0.0, 1e9);
   cmd->add_option("--sweeps", args->sweeps, "Tracking sweeps before the refinements (default: the session's refine.sweeps)")
       ->check(CLI::Range(0, 100));
   cmd->add_option("--device", args->device, "Vulkan device name (substring), or 'cpu' for the CPU twin");

@@ -12,9 +12,11 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <charconv>
 
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,6 +47,65 @@ CLI::Validator FiniteRange(double lo, double hi) {
         return std::string();
       },
       "FLOAT in [" + track::ShortestDouble(lo) + ", " + track::ShortestDouble(hi) + "]");
+}
+
+namespace {
+// The items of `text` split at commas, each checked by `parse` (which
+// returns an error text, empty when the item is good).
+template <typename T>
+std::vector<T> ParseList(const std::string& name, const std::string& text,
+                         const std::function<std::string(const std::string&, T&)>& parse) {
+  std::vector<T> out;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', begin);
+    const std::string item = text.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
+    if (item.empty())
+      throw CLI::ValidationError(name, "'" + text + "' has an empty item (expected comma-separated numbers, e.g. 0,0.1)");
+    T v{};
+    const std::string error = parse(item, v);
+    if (!error.empty()) throw CLI::ValidationError(name, error);
+    out.push_back(v);
+    if (comma == std::string::npos) return out;
+    begin = comma + 1;
+  }
+}
+}  // namespace
+
+CLI::Option* AddNumberList(CLI::App* cmd, const std::string& name, std::vector<double>& target,
+                           const std::string& description, double lo, double hi) {
+  const CLI::Validator range = FiniteRange(lo, hi);
+  return cmd
+      ->add_option_function<std::string>(
+          name,
+          [name, &target, range](const std::string& text) {
+            target = ParseList<double>(name, text, [&range](const std::string& item, double& v) {
+              std::string copy = item;
+              const std::string error = range(copy);
+              if (error.empty()) v = std::stod(item);
+              return error;
+            });
+          },
+          description + " (comma-separated)")
+      ->type_name("LIST");
+}
+
+CLI::Option* AddNumberList(CLI::App* cmd, const std::string& name, std::vector<int>& target,
+                           const std::string& description, int lo, int hi) {
+  return cmd
+      ->add_option_function<std::string>(
+          name,
+          [name, &target, lo, hi](const std::string& text) {
+            target = ParseList<int>(name, text, [lo, hi](const std::string& item, int& v) {
+              const auto [ptr, err] = std::from_chars(item.data(), item.data() + item.size(), v);
+              if (err != std::errc() || ptr != item.data() + item.size()) return "'" + item + "' is not a whole number";
+              if (v < lo || v > hi)
+                return "value " + item + " is not in " + std::to_string(lo) + " .. " + std::to_string(hi);
+              return std::string();
+            });
+          },
+          description + " (comma-separated)")
+      ->type_name("LIST");
 }
 
 CLI::Validator NonEmpty(const std::string& type_name) {
@@ -180,10 +241,8 @@ void AddRefineCommand(CLI::App& app) {
       ->check(NonEmptyPath());
   cmd->add_option("--passes", args->run.passes, "Passes over the sequence (default: the session's refine.passes)")
       ->check(CLI::Range(0, 100));
-  cmd->add_option("--smoothness", args->run.smoothness,
-                  "Refinements' smoothness weights, comma-separated (default: the session's refine.smoothness)")
-      ->delimiter(',')
-      ->check(FiniteRange(0.0, 1e9));
+  AddNumberList(cmd, "--smoothness", args->run.smoothness,
+                "Refinements' smoothness weights (default: the session's refine.smoothness)", 0.0, 1e9);
   cmd->add_option("--sweeps", args->run.sweeps,
                   "Tracking sweeps before the refinements, the first backward (default: the session's refine.sweeps)")
       ->check(CLI::Range(0, 100));

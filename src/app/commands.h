@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -42,6 +43,16 @@ CLI::Validator FiniteRange(double lo, double hi);
 CLI::Validator NonEmptyPath();
 // The same for any text option (`--frames ""` would otherwise mean "all").
 CLI::Validator NonEmpty(const std::string& type_name);
+
+// A comma-separated list of numbers in [lo, hi] (e.g. --smoothness
+// 0,0.03,1) into `target`, which must outlive parsing; integers only for
+// std::vector<int>. Parsed here rather than by CLI11's delimiter, which
+// drops empty items ("1,,2" would pass as 1,2, and "," would take the next
+// argument): an empty item is refused with the option's name.
+CLI::Option* AddNumberList(CLI::App* cmd, const std::string& name, std::vector<double>& target,
+                           const std::string& description, double lo, double hi);
+CLI::Option* AddNumberList(CLI::App* cmd, const std::string& name, std::vector<int>& target,
+                           const std::string& description, int lo, int hi);
 
 // A one-line progress bar on stderr (frames done, fields/s, ETA).
 void PrintProgress(const track::Progress& p);

@@ -267,6 +267,9 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   const std::vector<double>& times = source_rows.times;
   Estimates initial = source_rows.initial;  // each sweep replaces it with its kept estimates
   const int sweeps = options.sweeps >= 0 ? options.sweeps : s.refine.sweeps;
+  if (passes == 0 && sweeps == 0)  // before anything is moved or written
+    throw InputError(s.file, "refine", "passes and sweeps are both 0 (--passes, --sweeps or the session's refine.passes, "
+                                       "refine.sweeps): nothing to refine");
   // The refinements (every smoothness value, the pick, the split) run
   // `repeats` times, each from the rows the one before wrote (split).
   const int repeats = passes <= 0 ? 1 : options.repeats >= 1 ? options.repeats : s.refine.repeats;

@@ -162,6 +162,11 @@ TEST_CASE("ellitrack track fails with one line and exit code 1") {
   SECTION("nan option values are refused (CLI11's ranges let nan through)") {
     RequireOneLineError(Run(dir, "refine " + session + " --smoothness 0,nan"),
                         "--smoothness: value nan is not a finite number in 0 .. 1e+09");
+    // Lists are parsed item by item: an empty item is an error, not dropped.
+    RequireOneLineError(Run(dir, "refine " + session + " --smoothness 1,,2"), "--smoothness: '1,,2' has an empty item");
+    RequireOneLineError(Run(dir, "refine " + session + " --smoothness , --quiet"), "--smoothness: ',' has an empty item");
+    RequireOneLineError(Run(dir, "bench --batches 1,,16"), "--batches: '1,,16' has an empty item");
+    RequireOneLineError(Run(dir, "bench --batches 1.5"), "--batches: '1.5' is not a whole number");
     RequireOneLineError(Run(dir, "model " + std::string(ELLITRACK_DEFAULT_SOURCE_DIR) +
                                      "/assets/models/adult.toml --stature nan --out " + dir.File("m.toml")),
                         "--stature: value nan is not a finite number in 0.3 .. 3");

@@ -160,6 +160,15 @@ TEST_CASE("refine: every frame searched again, kept only when it scores better, 
   CHECK(nlohmann::json::parse(ReadFile(three + "/refined/summary.json"))["passes"].size() == 1);
   CHECK(ReadFile(three + "/refined/previous/pose.csv") == earlier);  // the stopped run had no results to keep
 
+  // No passes and no sweeps: refused, nothing moved.
+  RefineRunOptions idle = ro;
+  idle.passes = 0;
+  idle.sweeps = 0;
+  CHECK_THROWS_WITH(RunRefine(s, idle), Catch::Matchers::Contains("refine: passes and sweeps are both 0") &&
+                                            Catch::Matchers::Contains("nothing to refine"));
+  CHECK(io::ReadPoseCsv(three + "/refined/pose.csv").rows.size() == 3);
+  CHECK(ReadFile(three + "/refined/previous/pose.csv") == earlier);
+
   // No pose.csv to refine: one line naming the file.
   RefineRunOptions none;
   none.dir = dir.File("nothing_here");
