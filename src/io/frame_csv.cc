@@ -70,7 +70,9 @@ Parsed Parse(const std::string& path, const std::string& content) {
       break;
     }
     ++line_number;
-    const std::string_view line = Trim(std::string_view(content).substr(pos, newline - pos));
+    std::string_view raw = std::string_view(content).substr(pos, newline - pos);
+    if (line_number == 1 && raw.starts_with("\xEF\xBB\xBF")) raw.remove_prefix(3);  // a UTF-8 byte-order mark (Excel)
+    const std::string_view line = Trim(raw);
     pos = newline + 1;
     const auto fields = SplitFields(line);
     if (line_number == 1) {

@@ -66,6 +66,15 @@ TEST_CASE("reader accepts nan text, CRLF and spaces") {
   CHECK(table.rows[1].values[1] == 2.0);
 }
 
+TEST_CASE("a UTF-8 byte-order mark before the header is skipped (spreadsheets write one)") {
+  testing::TempDir dir;
+  testing::WriteText(dir.File("b.csv"), "\xEF\xBB\xBF" "frame,time,a\n0,0,1.5\n");
+  const auto table = ReadFrameCsv(dir.File("b.csv"));
+  REQUIRE(table.rows.size() == 1);
+  CHECK(table.names == std::vector<std::string>{"a"});
+  CHECK(table.rows[0].values[0] == 1.5);
+}
+
 TEST_CASE("malformed tables name file, line and column") {
   testing::TempDir dir;
   const std::string p = dir.File("m.csv");
