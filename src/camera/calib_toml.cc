@@ -49,6 +49,7 @@ struct Reader {
 Camera ReadCamera(const std::string& path, const std::string& key, const toml::table& t) {
   Reader r{path, key};
   Camera c;
+  if (t.contains("name") && !t["name"].is_string()) r.Fail("name", "must be a string");
   c.name = t["name"].value_or(key);
   const std::vector<double> size = r.Numbers(t, "size", 2, 2);
   if (size[0] != std::round(size[0]) || size[1] != std::round(size[1])) r.Fail("size", "must be whole pixels");
@@ -77,6 +78,7 @@ Camera ReadCamera(const std::string& path, const std::string& key, const toml::t
   const std::vector<double> tv = r.Numbers(t, "translation", 3, 3);
   c.cam_from_world.rotation = RotationFromRodrigues({rv[0], rv[1], rv[2]});
   c.cam_from_world.translation = {tv[0], tv[1], tv[2]};
+  if (t.contains("fisheye") && !t["fisheye"].is_boolean()) r.Fail("fisheye", "must be true or false");
   if (t["fisheye"].value_or(false)) r.Fail("fisheye", "fisheye cameras are not supported");
   return c;
 }

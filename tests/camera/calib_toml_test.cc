@@ -93,6 +93,9 @@ TEST_CASE("Malformed Calib.toml files are one-line errors naming the field") {
                     Catch::Contains("cam_01.distortions: expected 4 to 5 values, got 2"));
   CHECK_THROWS_WITH(ReadCalibToml(with("[ 1681.2, 0.0, 533.0]", "[ 1681.2, 2.0, 533.0]")), Catch::Contains("skew"));
   CHECK_THROWS_WITH(ReadCalibToml(with("fisheye = false", "fisheye = true")), Catch::Contains("fisheye"));
+  CHECK_THROWS_WITH(ReadCalibToml(with("fisheye = false", "fisheye = \"true\"")),
+                    Catch::Contains("c.toml: cam_01.fisheye: must be true or false"));
+  CHECK_THROWS_WITH(ReadCalibToml(with("name = \"cam_01\"", "name = 5")), Catch::Contains("c.toml: cam_01.name: must be a string"));
   CHECK_THROWS_WITH(ReadCalibToml(with("[metadata]", "[metadata")), Catch::Contains("c.toml: line 10"));
   CHECK_THROWS_WITH(ReadCalibToml(with("[ 1088.0, 1920.0]", "[ 1e12, 1920.0]")),
                     Catch::Contains("cam_01.size: must be 1 .. 65536 pixels each"));
