@@ -391,7 +391,12 @@ int RunRender(const Session& s, const std::string& pose_csv, const std::string& 
       throw InputError(pose_csv, "frame " + std::to_string(row.frame),
                        "not among the inputs' frames 0.." + std::to_string(in.frame_count() - 1) +
                            " (--frames A:B draws only some rows)");
-    if (row.frame >= range.begin && row.frame < range.end) ++wanted;
+    if (row.frame < range.begin || row.frame >= range.end) continue;
+    ++wanted;
+    // As track and synth refuse them: a pose no search could reach.
+    if (const std::vector<std::string> out = body::LimitViolations(s.model, body::Pose{row.dof}); !out.empty())
+      throw InputError(pose_csv, "frame " + std::to_string(row.frame) + ": " + out.front(),
+                       "outside the model's limits (ellitrack model lists them)");
   }
   if (wanted == 0)
     throw InputError(pose_csv, "", "no row for the frames " + std::to_string(range.begin) + ".." +

@@ -1,5 +1,6 @@
 // End-to-end tests of `ellitrack track` / `ellitrack render`: exit codes,
 // one-line errors, the files written, --resume.
+#include <algorithm>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -151,6 +152,16 @@ TEST_CASE("ellitrack track fails with one line and exit code 1") {
     io::PoseCsvWriter(dir.File("p50.csv"), body::DofNames(model)).Write(50, 2.0, track::testing::PerturbedStart(model).dof, 0.0);
     RequireOneLineError(Run(dir, "render " + session + " --pose " + dir.File("p50.csv") + " --out " + dir.File("r")),
                         dir.File("p50.csv") + ": frame 50: not among the inputs' frames 0..0");
+    {  // a pose outside the model's limits
+      body::Pose bent = track::testing::PerturbedStart(model);
+      const auto names = body::DofNames(model);
+      const std::size_t d = static_cast<std::size_t>(std::find(names.begin(), names.end(), "l_elbow_abduction") - names.begin());
+      REQUIRE(d < names.size());
+      bent.dof[d] = 1000.0;
+      io::PoseCsvWriter(dir.File("bent.csv"), names).Write(0, 0.0, bent.dof, 0.0);
+      RequireOneLineError(Run(dir, "render " + session + " --pose " + dir.File("bent.csv") + " --out " + dir.File("r")),
+                          dir.File("bent.csv") + ": frame 0: l_elbow_abduction: outside the model's limits");
+    }
     io::PoseCsvWriter(dir.File("none.csv"), body::DofNames(model));
     RequireOneLineError(Run(dir, "render " + session + " --pose " + dir.File("none.csv") + " --out " + dir.File("r")),
                         dir.File("none.csv") + ": no row for the frames 0..0: nothing to draw");
