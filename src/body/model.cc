@@ -155,13 +155,29 @@ void CheckLimits(const std::string& file, const std::string& field, const Limits
   }
 }
 
+// Plausible sizes of a human body model (metres): a length beyond them is a
+// unit mistake (millimetres for metres), which would otherwise load and
+// track nothing.
+constexpr double kMaxSemiAxisM = 2.0;
+constexpr double kMaxOffsetM = 3.0;
+constexpr double kMaxJointAngleDeg = 360.0;
+
+void CheckLength(const std::string& file, const std::string& field, const glm::dvec3& v) {
+  if (!(glm::length(v) <= kMaxOffsetM))
+    throw InputError(file, field, "more than 3 m from the segment origin (lengths are metres)");
+}
+
 void CheckSolid(const std::string& file, const std::string& field, const Solid& solid) {
   for (int i = 0; i < 3; ++i) {
     if (!(solid.semi_axes[i] > 0.0) || !std::isfinite(solid.semi_axes[i])) {
       throw InputError(file, field + ".semi_axes",
                        "semi-axes must be positive lengths, got " + std::to_string(solid.semi_axes[i]));
     }
+    if (solid.semi_axes[i] > kMaxSemiAxisM)
+      throw InputError(file, field + ".semi_axes",
+                       "semi-axes must be at most 2 m (lengths are metres), got " + std::to_string(solid.semi_axes[i]));
   }
+  CheckLength(file, field + ".centre", solid.centre);
   const glm::dmat3 should_be_identity = glm::transpose(solid.segment_from_solid) * solid.segment_from_solid;
   for (int c = 0; c < 3; ++c) {
     for (int r = 0; r < 3; ++r) {
@@ -186,7 +202,10 @@ void CheckJoint(const std::string& file, const std::string& field, const Joint& 
     axes.insert(joint.axis[a].index);
     order.insert(joint.order[a]);
     CheckLimits(file, field + ".limits." + kAngleNames[a], joint.limits[a]);
+    if (joint.limits[a].min < -kMaxJointAngleDeg || joint.limits[a].max > kMaxJointAngleDeg)
+      throw InputError(file, field + ".limits." + kAngleNames[a], "joint angles are degrees within -360 .. 360");
   }
+  CheckLength(file, field + ".offset", joint.offset);
   if (axes.size() != 3) throw InputError(file, field + ".axes", "the three axes must be distinct (x, y, z)");
   if (order.size() != 3 || *order.begin() != 0 || *order.rbegin() != 2) {
     throw InputError(file, field + ".order", "must be a permutation of flexion, abduction, rotation");

@@ -153,7 +153,11 @@ Solid ParseSolid(const Reader& r, const toml::table& t, const std::string& path)
   s.name = r.String(t, path, "name", true);
   s.centre = r.Vec3(t, path, "centre", true);
   s.semi_axes = r.Vec3(t, path, "semi_axes", true);
-  s.segment_from_solid = OrientationMatrix(r.Vec3(t, path, "orientation", false));
+  const glm::dvec3 orientation = r.Vec3(t, path, "orientation", false);
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(orientation[i]) > 360.0)
+      throw InputError(r.file(), path + ".orientation", "angles are degrees within -360 .. 360");
+  s.segment_from_solid = OrientationMatrix(orientation);
   const glm::dvec3 c = r.Vec3(t, path, "colour", true);
   s.colour = glm::vec3(c);
   if (r.Node(t, path, "density", true)) s.density = r.Number(t, path, "density");

@@ -69,6 +69,14 @@ YeadonMeasurements ReadYeadonMeasurements(const std::string& path) {
   return ParseYeadonMeasurements(ss.str(), path);
 }
 
+namespace {
+std::string Text(double v) {
+  std::ostringstream os;
+  os << std::setprecision(6) << v;
+  return os.str();
+}
+}  // namespace
+
 YeadonMeasurements ParseYeadonMeasurements(const std::string& text, const std::string& file) {
   const std::vector<std::string>& names = YeadonMeasurementNames();
   const std::set<std::string> known(names.begin(), names.end());
@@ -97,7 +105,9 @@ YeadonMeasurements ParseYeadonMeasurements(const std::string& text, const std::s
     if (!ParseNumber(value_text, &value)) {
       throw InputError(file, key, "not a number: '" + value_text + "' (" + where + ")");
     }
-    if (key == "totalmass") {
+    if (key == "totalmass") {  // <= 0: not measured
+      if (value > 0.0 && !(value >= 1.0 && value <= 500.0))
+        throw InputError(file, key, "must be 1 .. 500 kg, or <= 0 for not measured, got " + value_text + " (" + where + ")");
       m.total_mass_kg = value;
       continue;
     }
@@ -119,7 +129,15 @@ YeadonMeasurements ParseYeadonMeasurements(const std::string& text, const std::s
   if (!have_factor) {
     throw InputError(file, "measurementconversionfactor", "missing (factor to metres, e.g. 0.01 for cm)");
   }
-  for (const auto& [k, v] : raw) m.metres[k] = v * factor;
+  // Every measurement is a length (level lengths, perimeters, widths, depths):
+  // one outside 1 mm .. 3 m means a wrong conversion factor (1000 for 0.001).
+  for (const auto& [k, v] : raw) {
+    m.metres[k] = v * factor;
+    if (!(m.metres[k] >= 0.001 && m.metres[k] <= 3.0))
+      throw InputError(file, k, Text(m.metres[k]) + " m after measurementconversionfactor " + Text(factor) +
+                                    " is not a human measurement (1 mm .. 3 m): the factor converts the file's units "
+                                    "to metres (0.001 for mm, 0.01 for cm)");
+  }
   return m;
 }
 

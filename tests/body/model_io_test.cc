@@ -111,6 +111,19 @@ TEST_CASE("Malformed model files give errors naming file and field", "[body][mod
     CHECK_THAT(ErrorOf(Edit(good, "centre = [0,", "centre = [inf,", "name = \"thorax\"")),
                Catch::Contains("segment.thorax.solid") && Catch::Contains("centre") && Catch::Contains("not finite"));
   }
+  SECTION("sizes and angles no human body has (a unit mistake)") {
+    CHECK_THAT(ErrorOf(Edit(good, "semi_axes = [", "semi_axes = [120", "name = \"r_hand\"")),
+               Catch::Contains("segment.r_hand.solid.palm.semi_axes: semi-axes must be at most 2 m"));
+    CHECK_THAT(ErrorOf(Edit(good, "centre = [0,", "centre = [1e9,", "name = \"thorax\"")),
+               Catch::Contains("segment.thorax.solid") && Catch::Contains(".centre: more than 3 m"));
+    CHECK_THAT(ErrorOf(Edit(good, "offset = [0,", "offset = [4,", "name = \"l_knee\"")),
+               Catch::Contains("segment.l_shank.joint.offset: more than 3 m"));
+    CHECK_THAT(ErrorOf(Edit(good, "flexion = [-30, 60]", "flexion = [-3000, 60]")),
+               Catch::Contains("segment.abdomen.joint.limits.flexion: joint angles are degrees within -360 .. 360"));
+    CHECK_THAT(ErrorOf(Edit(good, "orientation = [0,", "orientation = [1e308,")),
+               Catch::Contains(".orientation: angles are degrees within -360 .. 360"));
+    CHECK(ErrorOf(Edit(good, "orientation = [0,", "orientation = [360,")).empty());
+  }
   SECTION("colours outside [0, 1]") {
     const std::string t = Edit(good, "colour = [", "colour = [1", "name = \"r_hand\"");
     CHECK_THAT(ErrorOf(t), Catch::Contains("segment.r_hand.solid.palm.colour") && Catch::Contains("[0, 1]"));

@@ -104,6 +104,13 @@ TEST_CASE("Malformed measurement files give errors naming file and field", "[bod
   CHECK_THAT(ErrorOf(WithoutKey(good, "measurementconversionfactor ")),
              Catch::Contains("measurementconversionfactor"));
   CHECK_THAT(ErrorOf(good + "just words\n"), Catch::Contains("line"));
+  // Lengths outside 1 mm .. 3 m: a conversion factor for other units.
+  CHECK_THAT(ErrorOf(WithoutKey(good, "measurementconversionfactor ") + "measurementconversionfactor: 1000\n"),
+             Catch::Contains("m.txt: ") && Catch::Contains(" m after measurementconversionfactor 1000 is not a human measurement"));
+  CHECK_THAT(ErrorOf(WithoutKey(good, "measurementconversionfactor ") + "measurementconversionfactor: 0.00001\n"),
+             Catch::Contains("is not a human measurement (1 mm .. 3 m)"));
+  CHECK_THAT(ErrorOf(good + "totalmass: 5000\n"), Catch::Contains("m.txt: totalmass: must be 1 .. 500 kg"));
+  CHECK(ErrorOf(good + "totalmass: 70\n").empty());
   // The blank template has keys without values.
   CHECK_THAT(ErrorOf(Slurp(test::SharedDir() + "/data/yeadon-measurements/meastemplate.txt")),
              Catch::Contains("no value"));
