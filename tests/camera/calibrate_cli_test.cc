@@ -2,6 +2,7 @@
 // exit codes, one-line errors, files written.
 #include <catch2/catch.hpp>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -139,6 +140,25 @@ TEST_CASE("calibrate fails with one line and a non-zero exit on bad input") {
   r = Run(dir, "convert " + testing::DemoCalibrationDir() + "/Calib.qca.txt " + dir.File("out.qca.txt"));
   CHECK(r.code == 1);
   CHECK_THAT(r.err, Catch::Contains("import-only"));
+
+  // Outputs are checked before the fit: nothing is written when one cannot be.
+  WriteScene(dir, 12);
+  const std::string dlt = "dlt --control " + dir.File("control.csv") + " --camera left=" + dir.File("left.csv") +
+                          " --size 1280x720 --out ";
+  r = Run(dir, dlt + dir.File("o2.toml") + " --dlt-out " + dir.File("no_folder/d.csv"));
+  CHECK(r.code == 1);
+  CHECK(OneLine(r.err));
+  CHECK_THAT(r.err, Catch::Contains(dir.File("no_folder/d.csv") + ": --dlt-out: its folder " + dir.File("no_folder") +
+                                    " does not exist"));
+  CHECK_FALSE(std::filesystem::exists(dir.File("o2.toml")));
+  CHECK(r.out.find("residuals") == std::string::npos);  // no fit ran
+  r = Run(dir, dlt + dir.File("o.yml"));
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Catch::Contains("o.yml: --out: must name a .toml file (other formats: ellitrack-calibrate convert)"));
+  CHECK_FALSE(std::filesystem::exists(dir.File("o.yml")));
+  r = Run(dir, dlt + dir.File("missing/o.toml"));
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Catch::Contains("--out: its folder ") && Catch::Contains("missing does not exist"));
 
   // Usage errors too: one line, exit 1.
   r = Run(dir, "check " + dir.File("x.toml") + " --axis-length nan");

@@ -33,6 +33,8 @@ struct DltOptions {
 void Run(const DltOptions& o) {
   using namespace camera;
   const CameraModel model = ParseCameraModel(o.model, "command line", "--model");
+  CheckOutputFile(o.out, "--out", ".toml");  // before the fit: an output that cannot be written is known now
+  if (!o.dlt_out.empty()) CheckOutputFile(o.dlt_out, "--dlt-out", ".csv");
   const std::vector<ControlPoint> control = ReadControlPoints(o.control);
   const auto sizes = ParseNamed(o.camera_sizes, "--camera-size");
   std::vector<DltCameraInput> inputs;

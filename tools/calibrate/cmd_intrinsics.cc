@@ -73,6 +73,7 @@ void Run(const IntrinsicsOptions& o) {
     images.insert(images.end(), listed.begin(), listed.end());
   }
   if (images.empty()) throw InputError("command line", "--images", "give chessboard images (--images or --dir)");
+  if (!o.out.empty()) CheckOutputFile(o.out, "--out", ".toml");  // before the corner search
   const BoardSpec board = ParseBoard(o.corners, o.square_m, "command line");
   camera::IntrinsicsOptions options;
   options.max_edge_fraction = o.max_blur;

@@ -1,6 +1,10 @@
 #include "common.h"
 
+#include <unistd.h>
+
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <set>
 #include <sstream>
@@ -23,6 +27,19 @@ std::vector<std::pair<std::string, std::string>> ParseNamedOrdered(const std::ve
     out.emplace_back(name, item.substr(eq + 1));
   }
   return out;
+}
+
+void CheckOutputFile(const std::string& path, const std::string& option, const std::string& extension) {
+  std::string lower = path;
+  for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (lower.size() <= extension.size() || lower.compare(lower.size() - extension.size(), extension.size(), extension) != 0)
+    throw InputError(path, option, "must name a " + extension + " file (other formats: ellitrack-calibrate convert)");
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  const std::string folder = parent.empty() ? "." : parent.string();
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec)) throw InputError(path, option, "its folder " + folder + " does not exist");
+  if (::access(folder.c_str(), W_OK) != 0) throw InputError(path, option, "its folder " + folder + " is not writable");
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, option, "is a folder, not a file");
 }
 
 std::map<std::string, std::string> ParseNamed(const std::vector<std::string>& items, const std::string& option) {

@@ -16,6 +16,11 @@ std::map<std::string, std::string> ParseNamed(const std::vector<std::string>& it
 std::vector<std::pair<std::string, std::string>> ParseNamedOrdered(const std::vector<std::string>& items,
                                                                    const std::string& option);
 
+// Checks an output file before any work is done: `path` must end in
+// `extension` (case-insensitive, e.g. ".toml") and its folder must exist
+// and be writable. Throws InputError(path, option, ...) naming what is wrong.
+void CheckOutputFile(const std::string& path, const std::string& option, const std::string& extension);
+
 // Prints the intrinsics and pose of a camera, one line each.
 void PrintCamera(const camera::Camera& c);
 
