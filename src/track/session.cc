@@ -196,8 +196,8 @@ void ParseOutput(const Fields& f, Session& s) {
   f.CheckKeys({"folder", "images", "montage", "montage_scale", "sensitivity"});
   const std::string folder = f.Path("folder");
   s.output.folder = Resolve(s.dir, folder.empty() ? "ellitrack_out" : folder);
-  s.output.images = f.String("images").value_or("");
-  if (f.String("images") && s.output.images.empty()) f.Fail("images", "must not be empty (leave the key out for none)");
+  s.output.images = f.FrameRangeText("images").value_or("");
+  if (f.FrameRangeText("images") && s.output.images.empty()) f.Fail("images", "must not be empty (leave the key out for none)");
   s.output.montage = f.Bool("montage").value_or(true);
   s.output.montage_scale = f.Positive("montage_scale", s.output.montage_scale);
   if (s.output.montage_scale > 1) f.Fail("montage_scale", "must be in (0, 1]");
@@ -239,7 +239,7 @@ Session ParseSession(const std::string& toml_text, const std::string& path, cons
   s.calibration = Resolve(s.dir, *calib);
   if (const auto fmt = top.String("calibration_format"))
     s.calibration_format = camera::ParseCalibFormat(*fmt, path, "calibration_format");
-  s.frames = top.String("frames").value_or(":");
+  s.frames = top.FrameRangeText("frames").value_or(":");
   if (const auto fps = top.Number("fps")) {
     if (!(*fps >= 1e-3 && *fps <= 1e6)) top.Fail("fps", "must be 0.001 .. 1e6 frames per second");
     s.fps = *fps;

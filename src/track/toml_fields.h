@@ -58,6 +58,15 @@ class Fields {
     if (!n->is_string()) Fail(key, "expected a string");
     return std::string(**n->as_string());
   }
+  // A frame range: the text "A:B" (io::ParseFrameRange), or a whole number
+  // for that one frame (frames = 2 is frames = "2").
+  std::optional<std::string> FrameRangeText(const std::string& key) const {
+    const toml::node* n = t_.get(key);
+    if (!n) return std::nullopt;
+    if (n->is_integer()) return std::to_string(**n->as_integer());
+    if (!n->is_string()) Fail(key, "expected a frame range (\"A:B\", \"A:\", \":B\") or a frame number");
+    return std::string(**n->as_string());
+  }
   // A file or folder name: absent is "", an empty string is an error (it
   // would otherwise read as absent, or as the session's own folder).
   std::string Path(const std::string& key) const {

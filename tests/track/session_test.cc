@@ -191,6 +191,11 @@ TEST_CASE("session errors are one line naming the file and the key") {
   CHECK_THAT(ParseError(kMinimal + "[refine.split]\nrange = 20\n"), Contains("refine.split.range: unknown key"));
   CHECK_THAT(ParseError(std::string("fps = \"fast\"\n") + kMinimal), Contains("session.toml: fps: expected a number"));
   CHECK_THAT(ParseError(std::string("fps = -1\n") + kMinimal), Contains("fps: must be 0.001 .. 1e6 frames per second"));
+  // A frame range is text, or a frame number for one frame.
+  CHECK(Parse(std::string("frames = 2\n") + kMinimal).frames == "2");
+  CHECK(Parse(kMinimal + "[output]\nimages = 3\n").output.images == "3");
+  CHECK_THAT(ParseError(std::string("frames = 2.5\n") + kMinimal),
+             Contains("session.toml: frames: expected a frame range (\"A:B\", \"A:\", \":B\") or a frame number"));
   CHECK_THAT(ParseError(std::string("fps = 1e308\n") + kMinimal), Contains("fps: must be 0.001 .. 1e6"));
   CHECK_THAT(ParseError(std::string("fields = \"left\"\n") + kMinimal), Contains("fields: must be \"top\" or \"bottom\""));
   CHECK_THAT(ParseError(std::string("calibration_format = \"xml\"\n") + kMinimal), Contains("calibration_format"));
