@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <set>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -85,13 +86,16 @@ void AddModelCommand(CLI::App& app) {
   cmd->add_option("--mass", opt->request.mass_kg, "Scale the girths to this total mass (kg)")
       ->check(FiniteRange(1.0, 500.0));
   cmd->add_option("--out", opt->out, "Write the resulting model file (TOML)")->check(NonEmptyPath());
-  cmd->add_option("--preview", opt->preview, "Write front and left views of the pose (PNG), drawn by the renderer");
+  CLI::Option* preview =
+      cmd->add_option("--preview", opt->preview, "Write front and left views of the pose (PNG), drawn by the renderer");
   cmd->add_option("--set", opt->set, "DOF=VALUE for the preview pose (degrees, metres), e.g. l_knee_flexion=60")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->needs(preview);
   cmd->add_flag("--json", opt->json, "Print the summary as JSON");
   cmd->callback([opt] {
     const body::PreparedModel m = body::PrepareModel(opt->request);
     body::Pose pose = body::ZeroPose(m.model);  // the preview pose; checked before anything is printed
+    std::set<int> set_dofs;
     for (const std::string& kv : opt->set) {
       const auto eq = kv.find('=');
       const int dof = eq == std::string::npos ? -1 : body::FindDof(m.model, kv.substr(0, eq));
@@ -103,7 +107,14 @@ void AddModelCommand(CLI::App& app) {
       if (value < l.min || value > l.max)  // only the DoF set: a model's limits need not hold its zero pose
         throw InvalidArgument("--set " + kv + ": outside the model's limits " + track::ShortestDouble(l.min) + " .. " +
                               track::ShortestDouble(l.max));
+      if (!set_dofs.insert(dof).second) throw InvalidArgument("--set " + kv + ": that DoF is set twice");
       pose.dof[static_cast<std::size_t>(dof)] = value;
+    }
+    for (const auto& [path, option] : {std::pair{opt->out, "--out"}, std::pair{opt->preview, "--preview"}}) {
+      if (path.empty()) continue;  // a file to write: its folder must exist, checked before anything is printed
+      const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+      if (!parent.empty() && !std::filesystem::is_directory(parent))
+        throw InputError(path, option, "its folder " + parent.string() + " does not exist");
     }
     if (!opt->preview.empty()) {  // checked before anything is printed or written
       std::string ext = std::filesystem::path(opt->preview).extension().string();

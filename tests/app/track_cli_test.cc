@@ -189,6 +189,16 @@ TEST_CASE("ellitrack track fails with one line and exit code 1") {
     RequireOneLineError(Run(dir, "model " + model + " --preview " + dir.File("p.png") + " --set l_knee_flexion=1000"),
                         "--set l_knee_flexion=1000: outside the model's limits");
     CHECK_FALSE(fs::exists(dir.File("p.png")));
+    RequireOneLineError(Run(dir, "model " + model + " --set l_knee_flexion=60"), "--set requires --preview");
+    RequireOneLineError(Run(dir, "model " + model + " --preview " + dir.File("p.png") +
+                                     " --set l_knee_flexion=60,l_knee_flexion=30"),
+                        "--set l_knee_flexion=30: that DoF is set twice");
+    {  // an output folder that does not exist: refused before the summary is printed
+      const auto r = Run(dir, "model " + model + " --out " + dir.File("no_folder/m.toml"));
+      RequireOneLineError(r, dir.File("no_folder/m.toml") + ": --out: its folder " + dir.File("no_folder") + " does not exist");
+      CHECK(r.out.empty());
+    }
+    CHECK_FALSE(fs::exists(dir.File("p.png")));
     RequireOneLineError(Run(dir, "bench --width -5 --no-cpu"), "--width");
     RequireOneLineError(Run(dir, "bench --seconds nan --no-cpu"), "--seconds");
     RequireOneLineError(Run(dir, "frobnicate " + session), "unknown command 'frobnicate'");
