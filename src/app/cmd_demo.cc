@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "engine/context.h"
 #include "body/model_io.h"
 #include "core/error.h"
 #include "eval/compare.h"
@@ -106,6 +107,8 @@ void Run(const DemoArgs& a) {
   if (!(a.scale > 0 && a.scale <= 4)) throw InvalidArgument("--scale: must be in (0, 4]");
   if (!(a.noise >= 0 && a.noise <= 255)) throw InvalidArgument("--noise: must be in [0, 255]");
   if (!(a.blur >= 0 && a.blur <= 100)) throw InvalidArgument("--blur: must be in [0, 100]");
+  // The device first: a name that matches none fails now, not after the synthesis.
+  if (a.device != "cpu") engine::VulkanContext(engine::ContextOptions{a.device});
   const std::string out = MakeOutDir(a.out);
   const bool show = !a.quiet && isatty(STDERR_FILENO);
   const std::string scene_file = a.scene.empty() ? AssetPath("scenes/paper.toml") : a.scene;

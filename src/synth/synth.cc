@@ -95,6 +95,12 @@ SynthResult WriteSynthSequence(const Scene& scene, const body::BodyModel& model,
   } catch (const InputError& e) {
     throw InputError(scene.file, "camera", std::string("makes an unusable calibration (") + e.what() + ")");
   }
+  // The tracker's coarsest pyramid level is a quarter of the image.
+  for (std::size_t i = 0; i < cameras.size(); ++i)
+    if (cameras[i].width < 16 || cameras[i].height < 16)
+      throw InputError(scene.file, "camera[" + std::to_string(i) + "] (" + cameras[i].name + ")",
+                       std::to_string(cameras[i].width) + "x" + std::to_string(cameras[i].height) +
+                           " pixels (after --scale): at least 16x16 needed");
   // A camera that sees none of the first frame's joint centres would get an
   // empty digitised file, which the session it writes cannot start from.
   const std::vector<glm::dvec3> first = body::JointCentres(model, motion.poses[static_cast<std::size_t>(range.begin)]);

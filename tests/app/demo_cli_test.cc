@@ -2,6 +2,7 @@
 // half-twisting somersault's first 3 frames at half size (384x288), the CPU
 // twin (bit-identical scores to the Vulkan engine, faster under the
 // validation layer), all 57 DoF free, from digitised start points.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -88,6 +89,11 @@ TEST_CASE("ellitrack demo: bad options give one line and exit code 1") {
   CHECK_THAT(err, Contains("--scale"));
   CHECK(Run(dir, "demo --out " + dir.File("d") + " --motion " + dir.File("missing.csv"), out, err) == 1);
   CHECK_THAT(err, Contains("missing.csv"));
+  // An unknown device fails before anything is synthesised.
+  CHECK(Run(dir, "demo --out " + dir.File("d2") + " --device no-such-device", out, err) == 1);
+  CHECK_THAT(err, Contains("no Vulkan device name contains 'no-such-device'"));
+  CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+  CHECK_FALSE(std::filesystem::exists(dir.File("d2")));
 }
 
 }  // namespace

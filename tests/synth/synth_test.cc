@@ -102,6 +102,12 @@ TEST_CASE("writer errors") {
                     Catch::Matchers::Contains(tiny.file + ": camera: makes an unusable calibration") &&
                         Catch::Matchers::Contains("focal"));
   CHECK_FALSE(std::filesystem::exists(options.out_dir));
+  // Images too small for the pyramid.
+  const Scene small = ScaledScene(testing::PaperScene(1.0), 0.01);
+  CHECK_THROWS_WITH(WriteSynthSequence(small, testing::Adult(), motion, options),
+                    Catch::Matchers::Contains(small.file + ": camera[0] (") &&
+                        Catch::Matchers::Contains(" pixels (after --scale): at least 16x16 needed"));
+  CHECK_FALSE(std::filesystem::exists(options.out_dir));
   // A camera aimed away from the body (its digitised file would be empty).
   Scene away = testing::PaperScene(0.125);
   away.cameras[1].look_at = away.cameras[1].position + (away.cameras[1].position - away.cameras[1].look_at);
