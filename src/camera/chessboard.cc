@@ -34,7 +34,12 @@ std::vector<cv::Point3f> BoardPoints(const BoardSpec& b) {
 }  // namespace
 
 BoardSpec ParseBoard(const std::string& corners, double square_m, const std::string& context) {
-  const cv::Size s = ParseSize(corners, context, "--corners");
+  cv::Size s;
+  try {
+    s = ParseSize(corners, context, "--corners");
+  } catch (const InputError&) {
+    throw InputError(context, "--corners", "expected inner corners as COLSxROWS (e.g. 4x7), got '" + corners + "'");
+  }
   if (s.width < 2 || s.height < 2) throw InputError(context, "--corners", "a board needs at least 2x2 inner corners");
   if (!(square_m > 0.0) || !std::isfinite(square_m)) throw InputError(context, "--square", "square size must be positive (metres)");
   if (square_m > 1.0) {

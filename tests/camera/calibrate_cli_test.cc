@@ -170,6 +170,19 @@ TEST_CASE("calibrate fails with one line and a non-zero exit on bad input") {
   CHECK(r.code == 1);
   CHECK(OneLine(r.err));
   CHECK_THAT(r.err, Catch::Contains("--max-blur: must be in (0, 1]"));
+  {  // an image named by --images and found by --dir counts once; a malformed --corners says what it wants
+    const std::string boards = dir.File("boards");
+    std::filesystem::create_directories(boards);
+    for (const char* name : {"a.png", "b.png"}) cv::imwrite(boards + "/" + name, cv::Mat(48, 64, CV_8UC3, cv::Scalar(128, 128, 128)));
+    r = Run(dir, "intrinsics --images " + boards + "/a.png --dir " + boards + " --corners 4x7 --square 0.06 --name cam");
+    CHECK(r.code == 1);
+    const std::string once = boards + "/a.png: board not found";
+    CHECK(r.err.find(once) != std::string::npos);
+    CHECK(r.err.find(once, r.err.find(once) + 1) == std::string::npos);
+    r = Run(dir, "intrinsics --dir " + boards + " --corners 4by7 --square 0.06 --name cam");
+    CHECK(r.code == 1);
+    CHECK_THAT(r.err, Catch::Contains("--corners: expected inner corners as COLSxROWS (e.g. 4x7), got '4by7'"));
+  }
   r = Run(dir, "intrinsics --dir " + dir.path() + " --corners 4x7 --square 0.06 --name ''");
   CHECK(r.code == 1);
   CHECK_THAT(r.err, Catch::Contains("--name: must not be empty"));

@@ -61,7 +61,7 @@ TEST_CASE("Board detection accepts a sharp board and says why it rejects others"
   ImageReport w;
   CHECK_FALSE(DetectBoard(sharp, ParseBoard("5x7", 0.06, "test"), {}, &w));
   CHECK_THROWS_WITH(ParseBoard("4x7", 60.0, "cli"), Catch::Contains("give metres"));
-  CHECK_THROWS_WITH(ParseBoard("4-7", 0.06, "cli"), Catch::Contains("WxH"));
+  CHECK_THROWS_WITH(ParseBoard("4-7", 0.06, "cli"), "cli: --corners: expected inner corners as COLSxROWS (e.g. 4x7), got '4-7'");
 }
 
 TEST_CASE("Demo checkerboards of cam01 agree with the Qualisys intrinsics") {

@@ -1,6 +1,7 @@
 // ellitrack-calibrate intrinsics: chessboard images -> K and distortion,
 // with a reason for every rejected image; optional comparison with another
 // calibration of the same camera.
+#include <set>
 #include <cstdlib>
 #include <algorithm>
 #include <filesystem>
@@ -71,6 +72,16 @@ void Run(const IntrinsicsOptions& o) {
   if (!o.dir.empty()) {
     const auto listed = ListImages(o.dir);
     images.insert(images.end(), listed.begin(), listed.end());
+  }
+  {  // an image given by --images and found again by --dir counts once (the first place it appears)
+    std::set<std::string> seen;
+    std::vector<std::string> unique;
+    std::error_code ec;
+    for (const std::string& image : images) {
+      const std::filesystem::path canonical = std::filesystem::weakly_canonical(image, ec);
+      if (seen.insert(ec ? image : canonical.string()).second) unique.push_back(image);
+    }
+    images = std::move(unique);
   }
   if (images.empty()) throw InputError("command line", "--images", "give chessboard images (--images or --dir)");
   if (!o.out.empty()) CheckOutputFile(o.out, "--out", ".toml");  // before the corner search
