@@ -64,10 +64,11 @@ struct RefineOptions {
   // a backward sweep, gives them), the lower-scoring estimate kept. Without
   // it they start from their own estimate only, and the sequence's last
   // frame, where a backward sweep begins, never gets a start from its
-  // neighbours (docs/track.md, session 15: a tuck jump's refined joint
-  // centres 3.0 / 14.8 -> 2.5 / 10.5 mm, the half-twisting somersault's
-  // unchanged).
-  bool extrapolate_ends = false;
+  // neighbours (docs/track.md, sessions 15-16: a tuck jump's refined joint
+  // centres 3.0 / 14.8 -> 2.5 / 10.5 mm; the half-twisting somersault at two
+  // noise levels and the piked somersault unchanged; on by default since
+  // session 16, for ~2 / frames more evaluations per pass).
+  bool extrapolate_ends = true;
   // Applied to the written rows after the refinements (track/split.h);
   // default (session): DefaultSplit; no turns: none.
   LongAxisSplit split;

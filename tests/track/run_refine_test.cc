@@ -63,7 +63,8 @@ void WriteMovedCopies(const test_support::TempDir& dir, const io::PoseTable& tra
 TEST_CASE("refine: every frame searched again, kept only when it scores better, written per pass") {
   test_support::TempDir dir;
   const std::string path = testing::WriteSessionFixture(dir.path(), {.frames = 3, .output = "montage = false\n"});
-  const Session s = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
+  Session s = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
+  s.refine.extrapolate_ends = false;  // the ends from their own estimate (the option: the sweeps test below)
   // Three frames: the middle one starts between its neighbours.
   const std::string three = dir.File("three");
   RunOptions track;
@@ -383,7 +384,8 @@ TEST_CASE("refine with several smoothness values: per frame the lowest image sco
 TEST_CASE("refine's sweeps: rows tracked again, backward then forward, each from the two before it, and resumable") {
   test_support::TempDir dir;
   const std::string path = testing::WriteSessionFixture(dir.path(), {.frames = 3, .output = "montage = false\n"});
-  const Session s = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
+  Session s = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
+  s.refine.extrapolate_ends = false;  // the ends from their own estimate (the option: its own part below)
   REQUIRE(s.refine.sweeps == 1);  // the default
   // Forward tracks that lost one frame (the pelvis 0.6 m away, the arms 40
   // degrees off) and hold the truth in the other two. The motion is linear in
@@ -467,7 +469,7 @@ TEST_CASE("refine's sweeps: rows tracked again, backward then forward, each from
     RunRefine(s, pass_only);
     CHECK(root_x_error(pass_only.dir, 2) > 0.3);
     Session ends = s;
-    ends.refine.extrapolate_ends = true;
+    ends.refine.extrapolate_ends = true;  // the default
     pass_only.dir = track_losing("ends_on", 2);
     const RefineSummary rs = RunRefine(ends, pass_only);
     CHECK(rs.improved.at(0) >= 1);

@@ -67,7 +67,7 @@ TEST_CASE("a minimal session gets every default, paths relative to the session f
   CHECK(s.refine.first_round == 1);
   CHECK(s.refine.smoothness == (std::vector<double>{0.0, 0.03, 0.1, 1.0}));
   CHECK(s.refine.sweeps == 1);
-  CHECK_FALSE(s.refine.extrapolate_ends);
+  CHECK(s.refine.extrapolate_ends);
   CHECK(s.schedule_text == FormatSchedule(DefaultSchedule(s.model), s.model));
 }
 
@@ -150,7 +150,7 @@ TEST_CASE("session errors are one line naming the file and the key") {
     CHECK(r.refine.first_round == 0);
     CHECK(Parse(kMinimal + "[refine]\nsweeps = 3\n").refine.sweeps == 3);
     CHECK(Parse(kMinimal).refine.repeats == 2);
-    CHECK(Parse(kMinimal + "[refine]\nextrapolate_ends = true\n").refine.extrapolate_ends);
+    CHECK_FALSE(Parse(kMinimal + "[refine]\nextrapolate_ends = false\n").refine.extrapolate_ends);
     CHECK(Parse(kMinimal + "[refine]\nrepeats = 1\n").refine.repeats == 1);
     CHECK(Parse(kMinimal + "[[track.round]]\nlevel = 0\n").refine.first_round == 0);
   }
