@@ -113,7 +113,8 @@ void AddModelCommand(CLI::App& app) {
     for (const auto& [path, option] : {std::pair{opt->out, "--out"}, std::pair{opt->preview, "--preview"}}) {
       if (path.empty()) continue;  // a file to write: its folder must exist, checked before anything is printed
       const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-      if (!parent.empty() && !std::filesystem::is_directory(parent))
+      std::error_code ec;
+      if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
         throw InputError(path, option, "its folder " + parent.string() + " does not exist");
     }
     if (!opt->preview.empty()) {  // checked before anything is printed or written

@@ -202,8 +202,11 @@ std::vector<std::string> EarlierTrackEntries(const std::string& out, const Sessi
     const fs::path dir = fs::path(out) / "images" / c.name;
     if (!fs::is_directory(dir, ec)) continue;
     for (const std::string& name : names_in(dir)) {
-      const bool ours = name.size() > 6 && std::all_of(name.begin(), name.begin() + 6, [](char ch) { return ch >= '0' && ch <= '9'; }) &&
-                        (name.substr(6) == "_model.png" || name.substr(6) == "_target.png");
+      const std::size_t digits = name.find('_');  // FrameName: 6 digits, more from frame 1 000 000 on
+      const bool ours = digits != std::string::npos && digits >= 6 &&
+                        std::all_of(name.begin(), name.begin() + static_cast<std::ptrdiff_t>(digits),
+                                    [](char ch) { return ch >= '0' && ch <= '9'; }) &&
+                        (name.substr(digits) == "_model.png" || name.substr(digits) == "_target.png");
       if (ours) entries.push_back((fs::path("images") / c.name / name).string());
     }
   }
@@ -308,7 +311,11 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
 
   resume.Cut();  // nothing left to fail before the first frame but the writers
   // A fresh run keeps an earlier one's results in previous/ rather than overwriting them.
-  if (!options.resume) KeepEarlierResults(out, EarlierTrackEntries(out, in), "earlier track");
+  if (!options.resume)
+    KeepEarlierResults(out, EarlierTrackEntries(out, in), "earlier track", [](const std::string& name) {
+      return name == "pose.csv" || name == "joints.csv" || name == "sensitivity.csv" || name == "summary.json" ||
+             name == "refined" || name == "images" || name.rfind("montage_", 0) == 0;
+    });
   const auto mode = options.resume ? io::FrameCsvWriter::Mode::kAppend : io::FrameCsvWriter::Mode::kCreate;
   io::PoseCsvWriter pose_csv(pose_path, body::DofNames(s.model), mode);
   io::JointsCsvWriter joints_csv(joints_path, body::PointNames(s.model), mode);
@@ -384,6 +391,19 @@ int RunRender(const Session& s, const std::string& pose_csv, const std::string& 
   const io::PoseTable table = io::ReadPoseCsv(pose_csv);
   io::RequireDofColumns(pose_csv, table.dof_names, body::DofNames(s.model));
   const io::FrameRange range = Range(frames.empty() ? ":" : frames, in.frame_count(), "--frames", "");
+  // A row's pose, a DoF within half a written digit outside its limits put
+  // on them: pose.csv rounds (root_x/y/z to 0.01 mm, angles to 0.001 deg,
+  // io/result_csv.h), so a pose tracked at a limit may read just beyond it.
+  const std::vector<body::Limits> limits = body::DofLimits(s.model);
+  auto as_tracked = [&](const io::PoseRow& row) {
+    body::Pose pose{row.dof};
+    for (std::size_t d = 0; d < pose.dof.size() && d < limits.size(); ++d) {
+      const double tolerance = d < 3 ? 0.51e-5 : 0.51e-3;
+      if (pose.dof[d] < limits[d].min && pose.dof[d] >= limits[d].min - tolerance) pose.dof[d] = limits[d].min;
+      if (pose.dof[d] > limits[d].max && pose.dof[d] <= limits[d].max + tolerance) pose.dof[d] = limits[d].max;
+    }
+    return pose;
+  };
   // Every row must have its images (unless --frames picks some), and some row must be drawn.
   int wanted = 0;
   for (const io::PoseRow& row : table.rows) {
@@ -394,7 +414,7 @@ int RunRender(const Session& s, const std::string& pose_csv, const std::string& 
     if (row.frame < range.begin || row.frame >= range.end) continue;
     ++wanted;
     // As track and synth refuse them: a pose no search could reach.
-    if (const std::vector<std::string> out = body::LimitViolations(s.model, body::Pose{row.dof}); !out.empty())
+    if (const std::vector<std::string> out = body::LimitViolations(s.model, as_tracked(row)); !out.empty())
       throw InputError(pose_csv, "frame " + std::to_string(row.frame) + ": " + out.front(),
                        "outside the model's limits (ellitrack model lists them)");
   }
@@ -424,8 +444,8 @@ int RunRender(const Session& s, const std::string& pose_csv, const std::string& 
     if (row.frame < range.begin || row.frame >= range.end) continue;
     engine.engine->SetImages(
         std::make_shared<engine::FrameImages>(in.views(), in.ReadFrame(row.frame), in.backgrounds(), 1));
-    const body::Pose pose[] = {body::Pose{row.dof}};
-    scored.Write(row.frame, row.time, row.dof, objective.Evaluate(pose, all_segments, 0)[0]);
+    const body::Pose pose[] = {as_tracked(row)};
+    scored.Write(row.frame, row.time, pose[0].dof, objective.Evaluate(pose, all_segments, 0)[0]);
     joints.Write(row.frame, row.time, body::JointCentres(s.model, pose[0]));
     const auto renders = RenderPose(*engine.engine, s.model, pose[0]);
     for (std::size_t v = 0; v < renders.size(); ++v) {

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -239,8 +240,10 @@ RowChange SearchRootRow(const Session& s, Objective& objective, const body::Pose
 // no results (a run stopped before its first pass left only a journal:
 // previous/ keeps the last run that finished a pass).
 void KeepEarlierRun(const fs::path& out) {
-  run_support::KeepEarlierResults(out.string(), {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json", "journal.jsonl"},
-                     "earlier refinement");
+  static const std::set<std::string> kNames = {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json",
+                                               "journal.jsonl"};
+  run_support::KeepEarlierResults(out.string(), {kNames.begin(), kNames.end()}, "earlier refinement",
+                                  [](const std::string& name) { return kNames.count(name) > 0; });
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "track/run_support.h"
 
 #include <filesystem>
+#include <fstream>
 
 #include "core/error.h"
 #include "core/folder.h"
@@ -38,14 +39,33 @@ io::FrameRange Range(const std::string& text, int frame_count, const std::string
   }
 }
 
-void KeepEarlierResults(const std::string& out, const std::vector<std::string>& entries, const std::string& what) {
+namespace {
+// Whether the CSV at `path` holds a line after its header.
+bool HasRows(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  return in && std::getline(in, line) && std::getline(in, line) && !line.empty();
+}
+}  // namespace
+
+void KeepEarlierResults(const std::string& out, const std::vector<std::string>& entries, const std::string& what,
+                        const std::function<bool(const std::string&)>& ours) {
   namespace fs = std::filesystem;
   const fs::path dir(out);
-  std::error_code ec;
-  if (!fs::exists(dir / "pose.csv", ec) && !fs::exists(dir / "summary.json", ec)) return;
+  if (!HasRows(dir / "pose.csv")) return;
   const fs::path previous = dir / "previous";
-  fs::remove_all(previous, ec);
-  if (ec) throw InputError(previous.string(), "", "cannot remove it to keep the " + what + ": " + ec.message());
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(previous, ec))) {
+    if (!fs::is_directory(fs::symlink_status(previous, ec)))
+      throw InputError(previous.string(), "", "is not a folder: move it away (a fresh run keeps the " + what + " there)");
+    for (fs::directory_iterator it(previous, ec), end; !ec && it != end; it.increment(ec))
+      if (!ours(it->path().filename().string()))
+        throw InputError(previous.string(), "", "holds " + it->path().filename().string() +
+                                                    ", which no run put there: move the folder away (a fresh run "
+                                                    "replaces it with the " + what + ")");
+    fs::remove_all(previous, ec);
+    if (ec) throw InputError(previous.string(), "", "cannot remove it to keep the " + what + ": " + ec.message());
+  }
   CreateFolder(previous.string(), "folder for the " + what);
   for (const std::string& entry : entries) {
     if (!fs::exists(dir / entry, ec)) continue;

@@ -107,11 +107,16 @@ nlohmann::json CamerasJson(const Session& s, const SessionInputs& in);
 // Moves an earlier run's results out of the way before a fresh run writes
 // its own: each of `entries` (paths relative to `out`, files or folders)
 // that exists is renamed to out/previous/<entry>, after out/previous/ and
-// what it held are removed. Nothing moves, and previous/ stays, when `out`
-// holds neither pose.csv nor summary.json (no earlier results). `what`
-// names the folder in errors ("earlier track"). Throws InputError naming
-// the entry when a move fails.
-void KeepEarlierResults(const std::string& out, const std::vector<std::string>& entries, const std::string& what);
+// what it held are removed. Nothing moves, and previous/ stays, unless
+// out/pose.csv holds at least one row (a run that failed before its first
+// frame leaves only a header, which must not push the last real results
+// out of previous/). previous/ is removed only when it is a folder whose
+// every top-level name `ours` accepts (what such a move puts there); else
+// InputError asks the user to move it away. `what` names the results in
+// errors ("earlier track"). Throws InputError naming the entry when a move
+// fails.
+void KeepEarlierResults(const std::string& out, const std::vector<std::string>& entries, const std::string& what,
+                        const std::function<bool(const std::string&)>& ours);
 
 // Passes each line to `warn` (which may be empty).
 void Warn(const std::function<void(const std::string&)>& warn, const std::vector<std::string>& lines);

@@ -73,17 +73,18 @@ void ParseScore(const Fields& f, Session& s) {
   if (s.score.weights.rgb == 0 && s.score.weights.norm == 0)
     f.Fail("rgb", "rgb and norm are both 0: the score would compare nothing");
   s.score.uncovered_cost = f.NonNegative("uncovered_cost", s.score.uncovered_cost);
-  // A pixel's weighted difference is at most 3 rgb + 2 norm: above that,
-  // covering any pixel would pay off whatever its colour.
-  const double largest = 3.0 * s.score.weights.rgb + 2.0 * s.score.weights.norm;
-  if (s.score.uncovered_cost > largest)
-    f.Fail("uncovered_cost", "must be <= 3 rgb + 2 norm (" + track::ShortestDouble(largest) +
-                                 "), a pixel's largest weighted difference");
   s.background = f.Bool("background");
   bool all = true;
   for (const SessionCamera& c : s.cameras) all = all && !c.background.empty();
   if (s.background.value_or(false) && !all) f.Fail("background", "true needs a background for every camera");
   s.score.weights.background = s.background.value_or(all);
+  // A pixel's weighted difference is at most 3 rgb + 2 norm: a cost above
+  // that (given, and used: no backgrounds) makes covering any pixel pay off
+  // whatever its colour.
+  const double largest = 3.0 * s.score.weights.rgb + 2.0 * s.score.weights.norm;
+  if (f.Number("uncovered_cost") && !s.score.weights.background && s.score.uncovered_cost > largest)
+    f.Fail("uncovered_cost", "must be <= 3 rgb + 2 norm (" + track::ShortestDouble(largest) +
+                                 "), a pixel's largest weighted difference");
 }
 
 void ParsePrediction(const Fields& f, Session& s) {

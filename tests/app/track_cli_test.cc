@@ -161,6 +161,11 @@ TEST_CASE("ellitrack track fails with one line and exit code 1") {
       io::PoseCsvWriter(dir.File("bent.csv"), names).Write(0, 0.0, bent.dof, 0.0);
       RequireOneLineError(Run(dir, "render " + session + " --pose " + dir.File("bent.csv") + " --out " + dir.File("r")),
                           dir.File("bent.csv") + ": frame 0: l_elbow_abduction: outside the model's limits");
+      // Within the file's rounding (0.001 deg) of the limit: a tracked pose at the limit, drawn on it.
+      bent.dof[d] = body::DofLimits(model)[d].max + 0.0004;
+      io::PoseCsvWriter(dir.File("at_limit.csv"), names).Write(0, 0.0, bent.dof, 0.0);
+      CHECK(Run(dir, "render " + session + " --pose " + dir.File("at_limit.csv") + " --out " + dir.File("r_limit")).code == 0);
+      CHECK(io::ReadPoseCsv(dir.File("r_limit/pose.csv")).rows.at(0).dof[d] == body::DofLimits(model)[d].max);
     }
     io::PoseCsvWriter(dir.File("none.csv"), body::DofNames(model));
     RequireOneLineError(Run(dir, "render " + session + " --pose " + dir.File("none.csv") + " --out " + dir.File("r")),

@@ -181,7 +181,7 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
     CHECK_FALSE(fs::exists(again + "/refined"));
     CHECK(ReadAll(again + "/notes.txt") == "the user's\n");  // not the track's: left in place
     CHECK(ReadAll(again + "/images/side/input.png") == "not the track's\n");
-    CHECK_FALSE(fs::exists(again + "/images/side/000001_model.png"));  // this run writes frame 1's PNGs only
+    CHECK_FALSE(fs::exists(again + "/images/side/000001_model.png"));  // moved; this 0:1 run writes no PNGs (images 1:2)
     CHECK(io::ReadPoseCsv(again + "/pose.csv").rows.size() == 1);
     // Another fresh run replaces previous/ with the run before it.
     CHECK(Run(s, again, "0:1").frames == 1);
@@ -191,6 +191,21 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
     CHECK(Run(s, again, "0:2", true).frames == 1);
     CHECK(io::ReadPoseCsv(again + "/previous/pose.csv").rows.size() == 1);
     CHECK(ReadAll(again + "/pose.csv") == ReadAll(full + "/pose.csv"));
+    // A fresh run that fails before its first frame leaves a header-only
+    // pose.csv; the next fresh run must not push previous/ out for it.
+    const std::string kept = ReadAll(again + "/previous/pose.csv");
+    { io::PoseCsvWriter header_only(again + "/pose.csv", body::DofNames(model)); }  // what such a run leaves
+    CHECK(Run(s, again, "0:1").frames == 1);
+    CHECK(ReadAll(again + "/previous/pose.csv") == kept);
+    // previous/ that is not ours is refused, not deleted.
+    fs::remove_all(again + "/previous");
+    std::ofstream(again + "/previous") << "a file of the user's\n";
+    CHECK_THROWS_WITH(Run(s, again, "0:1"), Catch::Matchers::Contains(again + "/previous: is not a folder: move it away"));
+    CHECK(ReadAll(again + "/previous") == "a file of the user's\n");
+    fs::remove(again + "/previous");
+    fs::create_directories(again + "/previous/thesis");
+    CHECK_THROWS_WITH(Run(s, again, "0:1"), Catch::Matchers::Contains("holds thesis, which no run put there"));
+    CHECK(fs::is_directory(again + "/previous/thesis"));
   }
   SECTION("output.sensitivity = false: no sensitivity.csv, the same track") {
     Session plain = s;

@@ -263,6 +263,7 @@ TEST_CASE("session numbers must be finite: nan and inf are refused for every key
   CHECK_THAT(ParseError(kMinimal + "[score]\nuncovered_cost = 5.5\n"),
              Contains("session.toml: score.uncovered_cost: must be <= 3 rgb + 2 norm (5)"));
   CHECK(Parse(kMinimal + "[score]\nuncovered_cost = 5\n").score.uncovered_cost == 5.0);
+  CHECK(Parse(kMinimal + "[score]\nrgb = 0.1\nnorm = 0\n").score.uncovered_cost == 0.5);  // the default: not checked
   CHECK_THAT(ParseError(kMinimal + "[score]\nrgb = 0\nnorm = 0\n"),
              Contains("session.toml: score.rgb: rgb and norm are both 0: the score would compare nothing"));
   CHECK(Parse(kMinimal + "[score]\nrgb = 0\n").score.weights.rgb == 0.0);  // one of them is enough
