@@ -24,6 +24,7 @@
 #include "body/model_io.h"
 #include "body/summary.h"
 #include "core/error.h"
+#include "core/folder.h"
 #include "engine/cpu_engine.h"
 #include "engine/synthetic_scene.h"
 #include "track/toml_fields.h"  // ShortestDouble
@@ -110,13 +111,9 @@ void AddModelCommand(CLI::App& app) {
       if (!set_dofs.insert(dof).second) throw InvalidArgument("--set " + kv + ": that DoF is set twice");
       pose.dof[static_cast<std::size_t>(dof)] = value;
     }
-    for (const auto& [path, option] : {std::pair{opt->out, "--out"}, std::pair{opt->preview, "--preview"}}) {
-      if (path.empty()) continue;  // a file to write: its folder must exist, checked before anything is printed
-      const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-      std::error_code ec;
-      if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
-        throw InputError(path, option, "its folder " + parent.string() + " does not exist");
-    }
+    // Files to write: their folders must exist, checked before anything is printed.
+    if (!opt->out.empty()) RequireParentFolder(opt->out, "--out");
+    if (!opt->preview.empty()) RequireParentFolder(opt->preview, "--preview");
     if (!opt->preview.empty()) {  // checked before anything is printed or written
       std::string ext = std::filesystem::path(opt->preview).extension().string();
       for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

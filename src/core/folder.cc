@@ -16,6 +16,13 @@ void CreateFolder(const std::string& path, const std::string& field) {
   throw InputError(path, field, "cannot create the folder: " + reason);
 }
 
+void RequireParentFolder(const std::string& path, const std::string& field) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
+    throw InputError(path, field, "its folder " + parent.string() + " does not exist");
+}
+
 void RefuseIfPresent(const std::string& path, const std::string& name, const std::string& field, const std::string& why) {
   std::error_code ec;
   const std::filesystem::path file = std::filesystem::path(path) / name;

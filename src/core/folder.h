@@ -12,6 +12,11 @@ namespace ellitrack {
 // is refused the same way.
 void CreateFolder(const std::string& path, const std::string& field);
 
+// Checks, before any work is done, that the folder which would hold the
+// output file `path` exists (a relative name without a folder: the current
+// one): throws InputError "<path>: <field>: its folder F does not exist".
+void RequireParentFolder(const std::string& path, const std::string& field);
+
 // Refuses an output folder that holds another command's results, before
 // anything is written there: throws InputError "<path>/<name>: <field>:
 // <why>" when `path`/`name` exists (e.g. synth's truth.csv in a folder given

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/folder.h"
 
 namespace ellitrack::calibrate {
 
@@ -34,10 +35,10 @@ void CheckOutputFile(const std::string& path, const std::string& option, const s
   for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   if (lower.size() <= extension.size() || lower.compare(lower.size() - extension.size(), extension.size(), extension) != 0)
     throw InputError(path, option, "must name a " + extension + " file (other formats: ellitrack-calibrate convert)");
+  RequireParentFolder(path, option);
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   const std::string folder = parent.empty() ? "." : parent.string();
   std::error_code ec;
-  if (!std::filesystem::is_directory(folder, ec)) throw InputError(path, option, "its folder " + folder + " does not exist");
   if (::access(folder.c_str(), W_OK) != 0) throw InputError(path, option, "its folder " + folder + " is not writable");
   if (std::filesystem::is_directory(path, ec)) throw InputError(path, option, "is a folder, not a file");
 }
