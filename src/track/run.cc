@@ -183,8 +183,18 @@ ResumeState PrepareResume(const Session& s, const std::string& out, const std::f
 // (montage_*.avi and the PNG fallback folders montage_*_png) and its
 // per-view PNGs (images/<camera>/NNNNNN_model.png, _target.png). Other
 // files, such as inputs kept in the same folder, are not named.
+// The track's result files and folders by name (with images/ and the
+// montage_* entries, what a fresh run moves into previous/).
+const std::vector<std::string> kTrackResults = {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json", "refined"};
+
+// Whether `name`, at the top of previous/, is one of those.
+bool IsTrackResult(const std::string& name) {
+  return std::find(kTrackResults.begin(), kTrackResults.end(), name) != kTrackResults.end() || name == "images" ||
+         name.starts_with("montage_");
+}
+
 std::vector<std::string> EarlierTrackEntries(const std::string& out, const SessionInputs& in) {
-  std::vector<std::string> entries = {"pose.csv", "joints.csv", "sensitivity.csv", "summary.json", "refined"};
+  std::vector<std::string> entries = kTrackResults;
   std::error_code ec;
   auto names_in = [&](const fs::path& dir) {
     std::vector<std::string> names;
@@ -192,11 +202,9 @@ std::vector<std::string> EarlierTrackEntries(const std::string& out, const Sessi
     std::sort(names.begin(), names.end());
     return names;
   };
-  auto ends_with = [](const std::string& s, const std::string& tail) {
-    return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-  };
   for (const std::string& name : names_in(out))
-    if (name.rfind("montage_", 0) == 0 && (ends_with(name, ".avi") || (ends_with(name, "_png") && fs::is_directory(fs::path(out) / name, ec))))
+    if (name.starts_with("montage_") &&
+        (name.ends_with(".avi") || (name.ends_with("_png") && fs::is_directory(fs::path(out) / name, ec))))
       entries.push_back(name);
   for (const camera::Camera& c : in.cameras()) {
     const fs::path dir = fs::path(out) / "images" / c.name;
@@ -312,10 +320,7 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
   resume.Cut();  // nothing left to fail before the first frame but the writers
   // A fresh run keeps an earlier one's results in previous/ rather than overwriting them.
   if (!options.resume)
-    KeepEarlierResults(out, EarlierTrackEntries(out, in), "earlier track", [](const std::string& name) {
-      return name == "pose.csv" || name == "joints.csv" || name == "sensitivity.csv" || name == "summary.json" ||
-             name == "refined" || name == "images" || name.rfind("montage_", 0) == 0;
-    });
+    KeepEarlierResults(out, EarlierTrackEntries(out, in), "earlier track", IsTrackResult);
   const auto mode = options.resume ? io::FrameCsvWriter::Mode::kAppend : io::FrameCsvWriter::Mode::kCreate;
   io::PoseCsvWriter pose_csv(pose_path, body::DofNames(s.model), mode);
   io::JointsCsvWriter joints_csv(joints_path, body::PointNames(s.model), mode);

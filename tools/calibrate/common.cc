@@ -33,7 +33,7 @@ std::vector<std::pair<std::string, std::string>> ParseNamedOrdered(const std::ve
 void CheckOutputFile(const std::string& path, const std::string& option, const std::string& extension) {
   std::string lower = path;
   for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  if (lower.size() <= extension.size() || lower.compare(lower.size() - extension.size(), extension.size(), extension) != 0)
+  if (lower.size() <= extension.size() || !lower.ends_with(extension))
     throw InputError(path, option, "must name a " + extension + " file (other formats: ellitrack-calibrate convert)");
   RequireParentFolder(path, option);
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
