@@ -8,13 +8,26 @@
 #include "track/sensitivity.h"
 
 namespace ellitrack::track {
+namespace {
 
-std::vector<body::Pose> RefineStarts(const body::BodyModel& model, const std::vector<body::Pose>& poses,
-                                     PredictionSpace space) {
+void CheckPoses(const body::BodyModel& model, const std::vector<body::Pose>& poses) {
   for (const body::Pose& p : poses)
     if (static_cast<int>(p.dof.size()) != model.DofCount())
       throw InvalidArgument("refine: a pose has " + std::to_string(p.dof.size()) + " DoF; the model has " +
                             std::to_string(model.DofCount()));
+}
+
+void CheckRows(const std::vector<int>& frames, const std::vector<body::Pose>& poses) {
+  if (frames.size() != poses.size())
+    throw InvalidArgument("refine: " + std::to_string(frames.size()) + " frames but " + std::to_string(poses.size()) +
+                          " poses");
+}
+
+}  // namespace
+
+std::vector<body::Pose> RefineStarts(const body::BodyModel& model, const std::vector<body::Pose>& poses,
+                                     PredictionSpace space) {
+  CheckPoses(model, poses);
   std::vector<body::Pose> starts = poses;
   for (std::size_t i = 1; i + 1 < poses.size(); ++i) starts[i] = MidwayPose(model, poses[i - 1], poses[i + 1], space);
   return starts;
@@ -22,9 +35,7 @@ std::vector<body::Pose> RefineStarts(const body::BodyModel& model, const std::ve
 
 std::vector<std::optional<body::Pose>> EndStarts(const body::BodyModel& model, const std::vector<int>& frames,
                                                  const std::vector<body::Pose>& poses, PredictionSpace space) {
-  if (frames.size() != poses.size())
-    throw InvalidArgument("refine: " + std::to_string(frames.size()) + " frames but " + std::to_string(poses.size()) +
-                          " poses");
+  CheckRows(frames, poses);
   std::vector<std::optional<body::Pose>> out(poses.size());
   const PredictionOptions options{space};
   for (const auto& [begin, end] : ConsecutiveRuns(frames)) {
@@ -34,6 +45,23 @@ std::vector<std::optional<body::Pose>> EndStarts(const body::BodyModel& model, c
     out[begin] = PredictPose(model, towards_first, poses[begin], options);
     out[end - 1] = PredictPose(model, towards_last, poses[end - 1], options);
   }
+  return out;
+}
+
+std::vector<std::optional<body::Pose>> CubicStarts(const body::BodyModel& model, const std::vector<int>& frames,
+                                                   const std::vector<body::Pose>& poses) {
+  CheckRows(frames, poses);
+  CheckPoses(model, poses);
+  std::vector<std::optional<body::Pose>> out(poses.size());
+  for (const auto& [begin, end] : ConsecutiveRuns(frames))
+    for (std::size_t k = begin + 2; k + 2 < end; ++k) {
+      body::Pose start = poses[k];
+      for (std::size_t d = 0; d < start.dof.size(); ++d)
+        start.dof[d] = (-poses[k - 2].dof[d] + 4.0 * poses[k - 1].dof[d] + 4.0 * poses[k + 1].dof[d] -
+                        poses[k + 2].dof[d]) /
+                       6.0;
+      out[k] = body::ClampToLimits(model, start);
+    }
   return out;
 }
 

@@ -69,6 +69,15 @@ struct RefineOptions {
   // noise levels and the piked somersault unchanged; on by default since
   // session 16, for ~2 / frames more evaluations per pass).
   bool extrapolate_ends = true;
+  // In every pass, each frame with two neighbours on each side (within its
+  // run of consecutive frames) is also searched from the four-point cubic
+  // interpolation of them (CubicStarts), with the same smoothness prior as
+  // its search from the neighbours' mean, the lower-scoring estimate kept.
+  // The neighbours' mean is off by half the motion's second difference (an
+  // arm swinging 70 degrees between frames, a somersault's acceleration);
+  // the cubic by a sixth of the fourth. Costs up to one frame search
+  // more per frame and pass. Off by default (docs/track.md, session 17).
+  bool cubic_starts = false;
   // Applied to the written rows after the refinements (track/split.h);
   // default (session): DefaultSplit; no turns: none.
   LongAxisSplit split;
@@ -94,6 +103,17 @@ std::vector<std::pair<std::size_t, std::size_t>> ConsecutiveRuns(const std::vect
 std::vector<std::optional<body::Pose>> EndStarts(const body::BodyModel& model, const std::vector<int>& frames,
                                                  const std::vector<body::Pose>& poses,
                                                  PredictionSpace space = PredictionSpace::kAngles);
+
+// The cubic start of each row with two neighbours on each side in its run
+// of consecutive frames: the cubic through frames k-2, k-1, k+1 and k+2 at
+// k, per DoF (-p[k-2] + 4 p[k-1] + 4 p[k+1] - p[k+2]) / 6 (exact for motions
+// up to cubic in time; the neighbours' mean is off by half the second
+// difference), angles as they are (the tracker's are continuous in time;
+// whatever the prediction space), clamped into the limits; nullopt for the
+// other rows.
+// RefineOptions::cubic_starts. Throws InvalidArgument for mismatched sizes.
+std::vector<std::optional<body::Pose>> CubicStarts(const body::BodyModel& model, const std::vector<int>& frames,
+                                                   const std::vector<body::Pose>& poses);
 
 // Start of each frame in one pass: frames with both neighbours in the
 // sequence start midway between them (MidwayPose in `space`: by default

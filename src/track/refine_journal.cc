@@ -131,6 +131,14 @@ RefineJournal RefineJournal::Resume(const std::string& path, const nlohmann::jso
       throw InputError(path, "line 1: " + key,
                        "differs from this run's (" + value.dump().substr(0, 60) +
                            "): the journal belongs to another refinement; refine without --resume to start again");
+  // And the other way: a setting the journal's run had that this one lacks
+  // (a key written only when an option is on).
+  for (const auto& [key, value] : stored.items())
+    if (!header.contains(key))
+      throw InputError(path, "line 1: " + key,
+                       "is " + value.dump().substr(0, 60) +
+                           " in the journal and not set in this run: the journal belongs to another refinement; refine "
+                           "without --resume to start again");
   std::vector<JournalEntry> entries;
   for (std::size_t k = 1; k < lines.size(); ++k) {
     nlohmann::json j;

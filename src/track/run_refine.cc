@@ -133,6 +133,22 @@ nlohmann::json JournalHeader(const Session& s, const SessionInputs& in, const st
 // Whether row i of `frames` has both neighbours in its run of consecutive
 // frames (RefineStarts starts it midway between them; the smoothness prior
 // pulls it towards that start).
+// A pass's second start of each row, searched besides its first (the
+// neighbours' mean or its own estimate), the lower-scoring estimate kept:
+// the ends' extrapolations (refine.extrapolate_ends) and the interior rows'
+// cubics (refine.cubic_starts; never the same rows); nullopt for the others.
+std::vector<std::optional<body::Pose>> SecondStarts(const Session& s, const std::vector<int>& frames,
+                                                    const std::vector<body::Pose>& poses) {
+  std::vector<std::optional<body::Pose>> out(poses.size());
+  if (s.refine.extrapolate_ends) out = EndStarts(s.model, frames, poses, s.prediction.space);
+  if (s.refine.cubic_starts) {
+    std::vector<std::optional<body::Pose>> cubic = CubicStarts(s.model, frames, poses);
+    for (std::size_t i = 0; i < out.size(); ++i)
+      if (cubic[i]) out[i] = std::move(cubic[i]);
+  }
+  return out;
+}
+
 bool BetweenNeighbours(const std::vector<int>& frames, std::size_t i) {
   return i > 0 && i + 1 < frames.size() && frames[i - 1] + 1 == frames[i] && frames[i + 1] == frames[i] + 1;
 }
@@ -295,6 +311,8 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
   header["sweeps"] = sweeps;
   header["repeats"] = repeats;
   header["extrapolate_ends"] = s.refine.extrapolate_ends;
+  // Only when on: a journal written before the key existed resumes as before.
+  if (s.refine.cubic_starts) header["cubic_starts"] = true;
   const bool resume = options.resume && fs::exists(journal_path);
   if (options.resume && !resume) Warn(options.warn, {journal_path + ": no journal to resume; refining from the first pass"});
   if (!resume) KeepEarlierRun(out);
@@ -312,6 +330,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
                            {"sweeps", sweeps},
                            {"repeats", repeats},
                            {"extrapolate_ends", s.refine.extrapolate_ends},
+                           {"cubic_starts", s.refine.cubic_starts},
                            {"split", SplitJson(s)},
                            {"root_search", {{"generations", s.refine.root_search.generations},
                                             {"population", s.refine.root_search.population},
@@ -452,7 +471,8 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
       // not searched: the search is deterministic, so it would end where it
       // ended last time, which its estimate already is or beats.
       std::vector<body::Pose> previous_starts;
-      std::vector<std::optional<body::Pose>> previous_end_starts;  // refine.extrapolate_ends
+      // refine.extrapolate_ends and refine.cubic_starts: a second start for some rows.
+      std::vector<std::optional<body::Pose>> previous_second_starts;
       for (int pass = 1; pass <= passes; ++pass) {
         if (stop_requested()) {
           summary.interrupted = true;
@@ -463,14 +483,13 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
         std::vector<bool> search(rows, true);
         if (options.skip_unchanged)
           for (std::size_t i = 0; i < previous_starts.size(); ++i) search[i] = starts[i].dof != previous_starts[i].dof;
-        // The ends' second start (refine.extrapolate_ends), skipped likewise when it is the same again.
-        const std::vector<std::optional<body::Pose>> end_starts =
-            s.refine.extrapolate_ends ? EndStarts(s.model, frames, cur.poses, s.prediction.space)
-                                      : std::vector<std::optional<body::Pose>>(rows);
-        std::vector<bool> search_end(rows, false);
+        // The second starts, skipped likewise when the same again.
+        const std::vector<std::optional<body::Pose>> second_starts = SecondStarts(s, frames, cur.poses);
+        std::vector<bool> search_second(rows, false);
         for (std::size_t i = 0; i < rows; ++i)
-          search_end[i] = end_starts[i] && !(options.skip_unchanged && i < previous_end_starts.size() &&
-                                            previous_end_starts[i] && previous_end_starts[i]->dof == end_starts[i]->dof);
+          search_second[i] = second_starts[i] && !(options.skip_unchanged && i < previous_second_starts.size() &&
+                                                  previous_second_starts[i] &&
+                                                  previous_second_starts[i]->dof == second_starts[i]->dof);
         PassState st{cur};
         FramePrefetcher prefetch(in, frames.empty() ? 0 : frames.back() + 1);
         for (std::size_t i = 0; i < rows; ++i) {
@@ -480,19 +499,17 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
           r.result.pose = cur.poses[i];
           r.result.score = r.previous_score = cur.scores[i];
           r.result.sensitivity = cur.sensitivity[i];
-          if (search[i] || search_end[i]) {
+          if (search[i] || search_second[i]) {
             std::size_t later = i + 1;  // the next frame searched: read ahead
-            while (later < rows && !search[later] && !search_end[later]) ++later;
+            while (later < rows && !search[later] && !search_second[later]) ++later;
             engine.engine->SetImages(prefetch.Get(frames[i], later < rows ? frames[later] : -1));
           }
-          if (search[i]) {
-            TrackOptions frame_track = track;
-            if (smoothness > 0 && BetweenNeighbours(frames, i))  // pulled towards the neighbours' mean, its start
-              frame_track.score.prior = SmoothnessPrior(s.model, starts[i], smoothness);
-            r = RefineFrame(*engine.engine, s.model, schedule, starts[i], cur.poses[i], frame_track);
-          }
-          if (search_end[i]) {  // an end (no neighbours' mean, no prior): also from the extrapolation
-            RefinedFrame e = RefineFrame(*engine.engine, s.model, schedule, *end_starts[i], r.result.pose, track);
+          TrackOptions frame_track = track;
+          if (smoothness > 0 && BetweenNeighbours(frames, i))  // pulled towards the neighbours' mean, its start
+            frame_track.score.prior = SmoothnessPrior(s.model, starts[i], smoothness);
+          if (search[i]) r = RefineFrame(*engine.engine, s.model, schedule, starts[i], cur.poses[i], frame_track);
+          if (search_second[i]) {  // compared with the first on the same objective (the same prior, if any)
+            RefinedFrame e = RefineFrame(*engine.engine, s.model, schedule, *second_starts[i], r.result.pose, frame_track);
             e.improved = e.improved || r.improved;
             e.previous_score = r.previous_score;
             if (search[i]) {
@@ -501,7 +518,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
             }
             r = std::move(e);
           }
-          record(static_cast<int>(v), pass, i, search[i] || search_end[i], r, st);
+          record(static_cast<int>(v), pass, i, search[i] || search_second[i], r, st);
           if (options.progress)
             options.progress({sweeps + pass_number, total_passes, static_cast<int>(i) + 1, static_cast<int>(rows),
                               SecondsSince(start_time)});
@@ -512,7 +529,7 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
         }
         if (summary.interrupted) break;
         previous_starts = starts;
-        previous_end_starts = end_starts;
+        previous_second_starts = second_starts;
         cur = std::move(st.next);
         json["passes"].push_back({{"pass", pass_number},
                                   {"refinement", v},

@@ -152,8 +152,10 @@ RootSearchOptions ParseRootSearch(const Fields& f, RootSearchOptions o) {
 
 // After the schedule: first_round must be one of its rounds.
 void ParseRefine(const Fields& f, Session& s) {
-  f.CheckKeys({"passes", "first_round", "smoothness", "sweeps", "split", "repeats", "root_search", "extrapolate_ends"});
+  f.CheckKeys({"passes", "first_round", "smoothness", "sweeps", "split", "repeats", "root_search", "extrapolate_ends",
+               "cubic_starts"});
   s.refine.extrapolate_ends = f.Bool("extrapolate_ends").value_or(s.refine.extrapolate_ends);
+  s.refine.cubic_starts = f.Bool("cubic_starts").value_or(s.refine.cubic_starts);
   if (f.table().contains("root_search")) {
     if (!f.table().get("root_search")->is_table()) f.Fail("root_search", "must be a table ([refine.root_search])");
     const Fields rs(*f.table().get("root_search")->as_table(), f.file(), f.Key("root_search"));

@@ -67,6 +67,38 @@ TEST_CASE("refine end starts: each run's first and last frame extrapolated from 
   CHECK_THROWS_AS(EndStarts(model, {0, 1}, {poses[0]}), InvalidArgument);
 }
 
+TEST_CASE("refine cubic starts: frames with two neighbours on each side, the four-point cubic of them") {
+  const body::BodyModel& model = AdultModel();
+  // Frames 0-5 and 9-13 (a gap), then 20-22 (too short: no frame has two on each side).
+  const std::vector<int> frames = {0, 1, 2, 3, 4, 5, 9, 10, 11, 12, 13, 20, 21, 22};
+  std::vector<body::Pose> poses(frames.size(), body::ZeroPose(model));
+  const double knee_min = body::DofLimits(model)[At("l_knee_flexion")].min;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const double t = frames[i];
+    poses[i].dof[At("root_x")] = 0.01 * t * t * t - 0.2 * t * t + t;  // a cubic: interpolated exactly
+    poses[i].dof[At("l_shoulder_abduction")] = 10.0 * (i % 3);       // not a cubic
+    poses[i].dof[At("l_knee_flexion")] = knee_min + (i % 2 == 0 ? 0.0 : 2.0);
+  }
+  const std::vector<std::optional<body::Pose>> c = CubicStarts(model, frames, poses);
+  REQUIRE(c.size() == frames.size());
+  for (std::size_t i : {0u, 1u, 4u, 5u, 6u, 7u, 9u, 10u, 11u, 12u, 13u}) CHECK_FALSE(c[i].has_value());
+  for (std::size_t i : {2u, 3u, 8u}) {
+    INFO("row " << i);
+    REQUIRE(c[i].has_value());
+    const double t = frames[i];
+    CHECK(c[i]->dof[At("root_x")] == Approx(0.01 * t * t * t - 0.2 * t * t + t).margin(1e-12));
+    const auto a = [&](std::size_t j) { return poses[j].dof[At("l_shoulder_abduction")]; };
+    CHECK(c[i]->dof[At("l_shoulder_abduction")] ==
+          Approx((-a(i - 2) + 4.0 * a(i - 1) + 4.0 * a(i + 1) - a(i + 2)) / 6.0).margin(1e-12));
+    CHECK(body::LimitViolations(model, *c[i]).empty());
+  }
+  CHECK(c[2]->dof[At("l_knee_flexion")] == Approx(knee_min + 2.0 * 8.0 / 6.0));
+  CHECK(c[3]->dof[At("l_knee_flexion")] == Approx(knee_min));  // (-2 - 2) / 6 below the limit: clamped
+  CHECK(CubicStarts(model, {}, {}).empty());
+  CHECK_THROWS_AS(CubicStarts(model, {0, 1}, {poses[0]}), InvalidArgument);
+  CHECK_THROWS_AS(CubicStarts(model, {0}, {body::Pose{{1.0}}}), InvalidArgument);
+}
+
 TEST_CASE("refine schedule: the rounds from first_round on") {
   const Schedule full = DefaultSchedule(AdultModel());
   const Schedule s = RefineSchedule(full, 1);

@@ -527,6 +527,76 @@ TEST_CASE("refine's sweeps: rows tracked again, backward then forward, each from
         whole);
 }
 
+TEST_CASE("refine.cubic_starts: a frame between neighbours also searched from the cubic of two on each side") {
+  test_support::TempDir dir;
+  const std::string path = testing::WriteSessionFixture(dir.path(), {.frames = 5, .output = "montage = false\n"});
+  Session s = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
+  s.refine.extrapolate_ends = false;  // the middle frame's two starts alone
+  REQUIRE_FALSE(s.refine.cubic_starts);  // the default
+  // Rows whose somersault and twist are off by +90 degrees in frames 1 and 3
+  // and by +360 (a full turn: the pictures of the truth) in frames 0 and 4;
+  // frame 2 lost. The neighbours' mean starts frame 2 90 degrees off; the
+  // cubic (-360 + 4 * 90 + 4 * 90 - 360) / 6 = 0 at the truth (the motion is
+  // linear in time, which the cubic interpolates exactly).
+  const double off[5] = {360.0, 90.0, 0.0, 90.0, 360.0};
+  const std::string d = dir.File("rows");
+  auto write_rows = [&](const std::string& folder) {
+    fs::create_directories(folder);
+    io::PoseCsvWriter w(folder + "/pose.csv", body::DofNames(s.model));
+    for (int f = 0; f < 5; ++f) {
+      body::Pose p = testing::TruePose(s.model, f);
+      for (const char* dof : {"root_somersault", "root_twist"})
+        testing::Set(s.model, p, dof, p.dof[static_cast<std::size_t>(body::FindDof(s.model, dof))] + off[f]);
+      if (f == 2) testing::Set(s.model, p, "root_x", p.dof[0] + 0.6);
+      w.Write(f, f / 25.0, p.dof, 0.0);
+    }
+  };
+  // Frame 2's refined error in root_x (m) and root_twist (degrees).
+  auto errors = [&](const std::string& folder) {
+    const std::size_t twist = static_cast<std::size_t>(body::FindDof(s.model, "root_twist"));
+    const io::PoseRow row = io::ReadPoseCsv(folder + "/refined/pose.csv").rows[2];
+    const body::Pose truth = testing::TruePose(s.model, 2);
+    return std::pair{std::abs(row.dof[0] - truth.dof[0]), std::abs(row.dof[twist] - truth.dof[twist])};
+  };
+  RefineRunOptions ro;
+  ro.passes = 1;
+  ro.smoothness = {0.0};
+  ro.sweeps = 0;
+  ro.dir = dir.File("off");
+  write_rows(ro.dir);
+  RunRefine(s, ro);
+  const nlohmann::json off_json = nlohmann::json::parse(ReadFile(ro.dir + "/refined/summary.json"));
+  CHECK_FALSE(off_json["settings"]["cubic_starts"].get<bool>());
+  {  // lost: from the neighbours' mean the search ends worse than the row (its root_x 0.6 m off) or elsewhere
+    const auto [x, twist] = errors(ro.dir);
+    CHECK((x > 0.3 || twist > 10.0));
+  }
+
+  Session cubic = s;
+  cubic.refine.cubic_starts = true;
+  ro.dir = dir.File("on");
+  write_rows(ro.dir);
+  RunRefine(cubic, ro);
+  {
+    const auto [x, twist] = errors(ro.dir);
+    CHECK(x < 0.05);  // at 96 x 72 px the images' minimum is a few cm and degrees from the truth
+    CHECK(twist < 3.0);
+  }
+  const nlohmann::json on_json = nlohmann::json::parse(ReadFile(ro.dir + "/refined/summary.json"));
+  CHECK(on_json["settings"]["cubic_starts"].get<bool>());
+  const nlohmann::json& on_frames = on_json["passes"][0]["frames"];
+  const nlohmann::json& off_frames = off_json["passes"][0]["frames"];
+  CHECK(on_frames[2]["score"].get<double>() < off_frames[2]["score"].get<double>());
+  // Both starts searched: more evaluations than the mean's search alone. The
+  // other frames have no cubic start and are searched as without the option.
+  CHECK(on_frames[2]["evaluations"].get<long>() > off_frames[2]["evaluations"].get<long>());
+  for (std::size_t f : {0u, 1u, 3u, 4u}) CHECK(on_frames[f]["score"] == off_frames[f]["score"]);
+  // The option is in the journal's header: a resume without it is refused.
+  RefineRunOptions resume = ro;
+  resume.resume = true;
+  CHECK_THROWS_WITH(RunRefine(s, resume), Catch::Matchers::Contains("cubic_starts"));
+}
+
 TEST_CASE("refine --resume: an interrupted run continues from its journal and ends with the same files") {
   test_support::TempDir dir;
   const std::string path = testing::WriteSessionFixture(dir.path(), {.frames = 3, .output = "montage = false\n"});
