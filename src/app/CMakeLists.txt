@@ -1,5 +1,5 @@
 add_executable(ellitrack main.cc cmd_bench.cc cmd_model.cc cmd_track.cc cmd_render.cc cmd_compare.cc cmd_synth.cc
-  cmd_demo.cc)
+  cmd_demo.cc cmd_export.cc)
 target_link_libraries(ellitrack PRIVATE ellitrack_synth ellitrack_eval ellitrack_track ellitrack_engine ellitrack_body CLI11::CLI11
   ellitrack_warnings ellitrack_options)
 # The default body model (session files without `model`); ELLITRACK_ASSET_DIR

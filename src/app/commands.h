@@ -23,6 +23,7 @@ void AddRenderCommand(CLI::App& app);
 void AddCompareCommand(CLI::App& app);
 void AddSynthCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
+void AddExportCommand(CLI::App& app);
 
 // The installed assets folder: $ELLITRACK_ASSET_DIR, else the build's
 // (the source tree's assets/); AssetPath("models/adult.toml") etc.

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   ellitrack::app::AddCompareCommand(app);
   ellitrack::app::AddSynthCommand(app);
   ellitrack::app::AddDemoCommand(app);
+  ellitrack::app::AddExportCommand(app);
   // An unknown command is named (CLI11 would only say that one is required).
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;

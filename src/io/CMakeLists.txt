@@ -9,6 +9,7 @@ add_library(ellitrack_io STATIC
   fields.cc
   frame_csv.cc
   result_csv.cc
+  opensim_files.cc
   summary_json.cc
   montage.cc
 )

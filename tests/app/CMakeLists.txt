@@ -9,3 +9,8 @@ target_compile_definitions(test_app_track_cli PRIVATE ELLITRACK_BIN="$<TARGET_FI
 ellitrack_add_test(app demo_cli SOURCES demo_cli_test.cc LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_app_demo_cli ellitrack)
 target_compile_definitions(test_app_demo_cli PRIVATE ELLITRACK_BIN="$<TARGET_FILE:ellitrack>")
+
+# `ellitrack export`: .trc and .mot from small result CSVs.
+ellitrack_add_test(app export_cli SOURCES export_cli_test.cc LIBS ellitrack_io)
+add_dependencies(test_app_export_cli ellitrack)
+target_compile_definitions(test_app_export_cli PRIVATE ELLITRACK_BIN="$<TARGET_FILE:ellitrack>")

@@ -1,4 +1,5 @@
-foreach(name image_file image_sequence video_source frame_source fields frame_csv result_csv summary_json montage)
+foreach(name image_file image_sequence video_source frame_source fields frame_csv result_csv opensim_files summary_json
+    montage)
   ellitrack_add_test(io ${name} SOURCES ${name}_test.cc LIBS ellitrack_io)
 endforeach()
 # Tests write 16-bit and grey images directly with OpenImageIO.

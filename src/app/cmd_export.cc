@@ -1,0 +1,91 @@
+// `ellitrack export RESULT.csv OUT.trc|OUT.mot [--up z|y] [--rate FPS]`:
+// a tracked (or true) joints.csv as an OpenSim .trc marker file, or a
+// pose.csv as an OpenSim .mot storage file (io/opensim_files.h: formats,
+// units, axes). The output is written whole through a temporary file: an
+// error leaves an existing OUT as it was.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "app/commands.h"
+#include "core/error.h"
+#include "core/folder.h"
+#include "eval/compare.h"
+#include "io/opensim_files.h"
+#include "io/result_csv.h"
+#include "io/summary_json.h"
+
+namespace ellitrack::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+template <typename Row>
+double TableRate(const std::string& path, const std::vector<Row>& rows, double given) {
+  if (given > 0) return given;
+  std::vector<int> frames;
+  std::vector<double> times;
+  for (const Row& r : rows) {
+    frames.push_back(r.frame);
+    times.push_back(r.time);
+  }
+  return io::RowRate(path, frames, times);
+}
+
+}  // namespace
+
+void AddExportCommand(CLI::App& app) {
+  struct Args {
+    std::string input, output, up = "z";
+    double rate = 0.0;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "export", "Write joints.csv as an OpenSim .trc marker file, or pose.csv as an OpenSim .mot file");
+  cmd->add_option("input", args->input, "joints.csv or pose.csv (of track, refine, render or synth)")->required();
+  cmd->add_option("output", args->output, "Output file: .trc (from joints.csv) or .mot (from pose.csv)")
+      ->required()
+      ->check(NonEmptyPath());
+  cmd->add_option("--up", args->up,
+                  ".trc axes: z = the calibration's world axes as they are (default); y = OpenSim's ground "
+                  "(X = world x, Y = world z, Z = -world y)")
+      ->check(CLI::IsMember({"z", "y"}));
+  cmd->add_option("--rate", args->rate,
+                  "Frames per second written to the .trc (default: from the frame numbers and times)")
+      ->check(FiniteRange(1e-6, 1e6));
+  cmd->callback([args] {
+    const std::string ext = fs::path(args->output).extension().string();
+    if (ext != ".trc" && ext != ".mot")
+      throw InputError(args->output, "output", "must end in .trc (joint centres) or .mot (poses)");
+    RequireParentFolder(args->output, "output");
+    const eval::TableKind kind = eval::DetectTableKind(args->input);
+    const std::string name = fs::path(args->output).filename().string();
+    if (ext == ".trc") {
+      if (kind != eval::TableKind::kJoints)
+        throw InputError(args->input, "line 1", "a .trc is written from a joints.csv (frame,time,<joint>_x,...)");
+      const io::JointsTable joints = io::ReadJointsCsv(args->input);
+      if (joints.rows.empty()) throw InputError(args->input, "line 2", "no rows to export");
+      const double rate = TableRate(args->input, joints.rows, args->rate);
+      io::WriteFileAtomically(args->output,
+                              io::TrcText(joints, rate, args->up == "y" ? io::TrcAxes::kYUp : io::TrcAxes::kWorld, name));
+      std::cout << "export: " << joints.rows.size() << " frames of " << joints.joint_names.size()
+                << " joint centres (m) at " << rate << " fps -> " << args->output << "\n";
+    } else {
+      if (kind != eval::TableKind::kPose)
+        throw InputError(args->input, "line 1", "a .mot is written from a pose.csv (frame,time,<DoF>...,score)");
+      if (args->up != "z") throw InputError(args->output, "--up", "applies to .trc files only (a .mot holds angles)");
+      if (args->rate > 0) throw InputError(args->output, "--rate", "applies to .trc files only (a .mot has times)");
+      const io::PoseTable poses = io::ReadPoseCsv(args->input);
+      if (poses.rows.empty()) throw InputError(args->input, "line 2", "no rows to export");
+      io::WriteFileAtomically(args->output, io::MotText(poses, fs::path(args->input).stem().string()));
+      std::cout << "export: " << poses.rows.size() << " frames of " << poses.dof_names.size()
+                << " DoF (m, degrees) -> " << args->output << "\n";
+    }
+  });
+}
+
+}  // namespace ellitrack::app
