@@ -75,9 +75,13 @@ struct RefineOptions {
   // its search from the neighbours' mean, the lower-scoring estimate kept.
   // The neighbours' mean is off by half the motion's second difference (an
   // arm swinging 70 degrees between frames, a somersault's acceleration);
-  // the cubic by a sixth of the fourth. Costs up to one frame search
-  // more per frame and pass. Off by default (docs/track.md, session 17).
-  bool cubic_starts = false;
+  // the cubic by a sixth of the fourth. Measured (docs/track.md, session
+  // 17, the three demo motions and a second noise draw): the refined joint
+  // centres better in 4 of 4 runs (e.g. 2.4 / 7.4 -> 2.1 / 6.1 mm RMS / max),
+  // frame scores lower in 42 of 46 frames it changed; costs up to one frame
+  // search more per frame and pass (x 1.7-2.1 the refinement's evaluations).
+  // On by default since session 17.
+  bool cubic_starts = true;
   // Applied to the written rows after the refinements (track/split.h);
   // default (session): DefaultSplit; no turns: none.
   LongAxisSplit split;

@@ -85,7 +85,7 @@ TEST_CASE("mot: OpenSim storage v1, in degrees, time then the DoF as pose.csv wr
   CHECK_THROWS_AS(MotText(PoseTable{}, "pose"), InvalidArgument);
 }
 
-TEST_CASE("row rate: from the frame numbers and times; refused when the times are not one rate") {
+TEST_CASE("row rate: from the frame numbers and times, refused when the times are not one rate") {
   CHECK(RowRate("j.csv", {0, 1, 2}, {0.0, 0.02, 0.04}) == Approx(50.0));
   CHECK(RowRate("j.csv", {3, 5, 9}, {0.1, 0.1 + 2 / 60.0, 0.1 + 6 / 60.0}) == Approx(60.0));  // gaps
   CHECK_THROWS_WITH(RowRate("j.csv", {0}, {0.0}), Contains("j.csv: time") && Contains("--rate"));

@@ -532,7 +532,8 @@ TEST_CASE("refine.cubic_starts: a frame between neighbours also searched from th
   const std::string path = testing::WriteSessionFixture(dir.path(), {.frames = 5, .output = "montage = false\n"});
   Session s = LoadSession(path, std::string(ELLITRACK_DEFAULT_SOURCE_DIR) + "/assets/models/adult.toml");
   s.refine.extrapolate_ends = false;  // the middle frame's two starts alone
-  REQUIRE_FALSE(s.refine.cubic_starts);  // the default
+  REQUIRE(s.refine.cubic_starts);      // the default
+  s.refine.cubic_starts = false;
   // Rows whose somersault and twist are off by +90 degrees in frames 1 and 3
   // and by +360 (a full turn: the pictures of the truth) in frames 0 and 4;
   // frame 2 lost. The neighbours' mean starts frame 2 90 degrees off; the
@@ -573,7 +574,7 @@ TEST_CASE("refine.cubic_starts: a frame between neighbours also searched from th
   }
 
   Session cubic = s;
-  cubic.refine.cubic_starts = true;
+  cubic.refine.cubic_starts = true;  // the default
   ro.dir = dir.File("on");
   write_rows(ro.dir);
   RunRefine(cubic, ro);
@@ -591,7 +592,8 @@ TEST_CASE("refine.cubic_starts: a frame between neighbours also searched from th
   // other frames have no cubic start and are searched as without the option.
   CHECK(on_frames[2]["evaluations"].get<long>() > off_frames[2]["evaluations"].get<long>());
   for (std::size_t f : {0u, 1u, 3u, 4u}) CHECK(on_frames[f]["score"] == off_frames[f]["score"]);
-  // The option is in the journal's header: a resume without it is refused.
+  // The option is in the journal's header (only when on, so that journals
+  // written before it existed resume with it off): a resume without it is refused.
   RefineRunOptions resume = ro;
   resume.resume = true;
   CHECK_THROWS_WITH(RunRefine(s, resume), Catch::Matchers::Contains("cubic_starts"));

@@ -68,7 +68,7 @@ TEST_CASE("a minimal session gets every default, paths relative to the session f
   CHECK(s.refine.smoothness == (std::vector<double>{0.0, 0.03, 0.1, 1.0}));
   CHECK(s.refine.sweeps == 1);
   CHECK(s.refine.extrapolate_ends);
-  CHECK_FALSE(s.refine.cubic_starts);
+  CHECK(s.refine.cubic_starts);
   CHECK(s.schedule_text == FormatSchedule(DefaultSchedule(s.model), s.model));
 }
 
@@ -152,7 +152,7 @@ TEST_CASE("session errors are one line naming the file and the key") {
     CHECK(Parse(kMinimal + "[refine]\nsweeps = 3\n").refine.sweeps == 3);
     CHECK(Parse(kMinimal).refine.repeats == 2);
     CHECK_FALSE(Parse(kMinimal + "[refine]\nextrapolate_ends = false\n").refine.extrapolate_ends);
-    CHECK(Parse(kMinimal + "[refine]\ncubic_starts = true\n").refine.cubic_starts);
+    CHECK_FALSE(Parse(kMinimal + "[refine]\ncubic_starts = false\n").refine.cubic_starts);
     CHECK(Parse(kMinimal + "[refine]\nrepeats = 1\n").refine.repeats == 1);
     CHECK(Parse(kMinimal + "[[track.round]]\nlevel = 0\n").refine.first_round == 0);
   }
