@@ -158,9 +158,12 @@ void Run(const DemoArgs& a) {
       std::printf("%d sweep(s), every frame tracked again, the first from the last frame to the first%s", sweeps,
                   passes > 0 ? "; then " : "");
     if (passes > 0)
-      std::printf("%zu refinement(s) of %d passes, each frame searched again from its neighbours' mean; per frame "
-                  "the lowest image score; the limbs' long-axis split; all %d time(s), each from the last one's rows",
-                  refinements, passes, session.refine.repeats);
+      std::printf("%zu refinement(s) of %d passes, each frame searched again from its neighbours' mean%s; per "
+                  "frame the lowest image score; the limbs' long-axis split; all %d time(s), each from the last one's "
+                  "rows",
+                  refinements, passes,
+                  session.refine.cubic_starts ? " and from the cubic through two on each side" : "",
+                  session.refine.repeats);
     std::printf(") -> %s/refined\n", ro.out_dir.c_str());
   }
   track::RefineSummary refined;  // none with --passes 0 --sweeps 0: the forward pass alone

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -24,16 +25,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The rows' frame numbers and times.
 template <typename Row>
-double TableRate(const std::string& path, const std::vector<Row>& rows, double given) {
-  if (given > 0) return given;
-  std::vector<int> frames;
-  std::vector<double> times;
+std::pair<std::vector<int>, std::vector<double>> FramesAndTimes(const std::vector<Row>& rows) {
+  std::pair<std::vector<int>, std::vector<double>> out;
   for (const Row& r : rows) {
-    frames.push_back(r.frame);
-    times.push_back(r.time);
+    out.first.push_back(r.frame);
+    out.second.push_back(r.time);
   }
-  return io::RowRate(path, frames, times);
+  return out;
 }
 
 }  // namespace
@@ -69,7 +69,9 @@ void AddExportCommand(CLI::App& app) {
         throw InputError(args->input, "line 1", "a .trc is written from a joints.csv (frame,time,<joint>_x,...)");
       const io::JointsTable joints = io::ReadJointsCsv(args->input);
       if (joints.rows.empty()) throw InputError(args->input, "line 2", "no rows to export");
-      const double rate = TableRate(args->input, joints.rows, args->rate);
+      const auto [frames, times] = FramesAndTimes(joints.rows);
+      io::RequireIncreasingTimes(args->input, times);
+      const double rate = args->rate > 0 ? args->rate : io::RowRate(args->input, frames, times);
       io::WriteFileAtomically(args->output,
                               io::TrcText(joints, rate, args->up == "y" ? io::TrcAxes::kYUp : io::TrcAxes::kWorld, name));
       std::cout << "export: " << joints.rows.size() << " frames of " << joints.joint_names.size()
@@ -81,7 +83,8 @@ void AddExportCommand(CLI::App& app) {
       if (args->rate > 0) throw InputError(args->output, "--rate", "applies to .trc files only (a .mot has times)");
       const io::PoseTable poses = io::ReadPoseCsv(args->input);
       if (poses.rows.empty()) throw InputError(args->input, "line 2", "no rows to export");
-      io::WriteFileAtomically(args->output, io::MotText(poses, fs::path(args->input).stem().string()));
+      io::RequireIncreasingTimes(args->input, FramesAndTimes(poses.rows).second);
+      io::WriteFileAtomically(args->output, io::MotText(poses, "ellitrack " + fs::path(args->input).stem().string()));
       std::cout << "export: " << poses.rows.size() << " frames of " << poses.dof_names.size()
                 << " DoF (m, degrees) -> " << args->output << "\n";
     }

@@ -23,14 +23,22 @@ void Append(std::string& text, std::initializer_list<std::string_view> pieces) {
 
 }  // namespace
 
+void RequireIncreasingTimes(const std::string& path, const std::vector<double>& times) {
+  for (std::size_t i = 0; i < times.size(); ++i)
+    if (!std::isfinite(times[i]) || (i > 0 && !(times[i] > times[i - 1])))
+      throw InputError(path, Line(static_cast<int>(i)) + ": time",
+                       std::isfinite(times[i]) ? "not after the row before's (" + Number(times[i - 1], 6) + " s)"
+                                               : std::string("not a finite number"));
+}
+
 double RowRate(const std::string& path, const std::vector<int>& frames, const std::vector<double>& times) {
   if (frames.size() != times.size()) throw InvalidArgument("RowRate: frames and times differ in size");
+  RequireIncreasingTimes(path, times);
   if (frames.size() < 2)
-    throw InputError(path, "time", "one row: the frame rate cannot be found from the times (give --rate)");
+    throw InputError(path, Line(0) + ": time", "one row: the frame rate cannot be found from the times (give --rate)");
   const double span_frames = frames.back() - frames.front(), span_s = times.back() - times.front();
-  if (!(span_frames > 0) || !(span_s > 0))
-    throw InputError(path, Line(static_cast<int>(frames.size()) - 1) + ": time",
-                     "the times do not increase with the frames (give --rate)");
+  if (!(span_frames > 0))
+    throw InputError(path, Line(static_cast<int>(frames.size()) - 1) + ": frame", "the frames do not increase");
   const double rate = span_frames / span_s;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const double expected = times.front() + (frames[i] - frames.front()) / rate;
@@ -66,7 +74,7 @@ std::string TrcText(const JointsTable& joints, double rate, TrcAxes axes, const 
     add({std::to_string(row.frame + 1), "\t", Number(row.time, 6)});
     for (const glm::dvec3& c : row.centres) {
       const glm::dvec3 p = axes == TrcAxes::kYUp ? glm::dvec3(c.x, c.z, -c.y) : c;
-      for (int a = 0; a < 3; ++a) add({"\t", Number(p[a], kMetreDecimals)});
+      for (int a = 0; a < 3; ++a) add({"\t", std::isnan(p[a]) ? std::string("NaN") : Number(p[a], kMetreDecimals)});
     }
     add({"\n"});
   }

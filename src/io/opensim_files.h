@@ -7,7 +7,9 @@
 //   X1 Y1 Z1 ... labels), a blank line, then one row per frame:
 //   Frame# (the CSV's 0-based frame number + 1: TRC frames count from 1),
 //   Time (s), then X, Y, Z per joint, metres, 5 decimals; a joint not
-//   computed (NaN) is left empty, as TRC writers do for a missing marker.
+//   computed is written NaN (as OpenSim's own writer does: an empty field,
+//   which some TRC writers use, is dropped by OpenSim's tokenizer at a row's
+//   end and the row then refused).
 // .mot (OpenSim storage, version 1) from pose.csv: "inDegrees=yes", a
 //   `time` column (s) then every DoF under its pose.csv name: root_x/y/z in
 //   metres (5 decimals), angles in degrees (3 decimals), as pose.csv; the
@@ -29,12 +31,16 @@ namespace ellitrack::io {
 
 enum class TrcAxes { kWorld, kYUp };
 
+// Throws InputError naming `path` and the line (the CSV's line numbers:
+// row i is line i + 2) of the first time that is not finite or not after
+// the one before (OpenSim's tables need strictly increasing times).
+void RequireIncreasingTimes(const std::string& path, const std::vector<double>& times);
+
 // Frames per second of a table's rows from their frame numbers and times:
 // (last frame - first frame) / (last time - first time). Throws InputError
-// naming `path` and the line (the CSV's line numbers: row i is line i + 2)
-// when fewer than two rows are given, the times do not increase with the
-// frames, or a row's time is more than 1 ms off first time + (frame - first
-// frame) / rate (a time column that is not frame / rate: give the rate).
+// naming `path` and the line as RequireIncreasingTimes, for a single row,
+// and for a row whose time is more than 1 ms off first time + (frame -
+// first frame) / rate (a time column that is not frame / rate: give the rate).
 double RowRate(const std::string& path, const std::vector<int>& frames, const std::vector<double>& times);
 
 // The .trc text of `joints` at `rate` (frames per second, > 0 and finite;
@@ -43,7 +49,8 @@ double RowRate(const std::string& path, const std::vector<int>& frames, const st
 // an empty table or a bad rate.
 std::string TrcText(const JointsTable& joints, double rate, TrcAxes axes, const std::string& file_name);
 
-// The .mot text of `poses` (OpenSim storage v1); `name` is its first line.
+// The .mot text of `poses` (OpenSim storage v1); `name` is its first line
+// (it should not start with a digit: OpenSim would take it for data).
 // Throws InvalidArgument for an empty table.
 std::string MotText(const PoseTable& poses, const std::string& name);
 

@@ -78,8 +78,8 @@ struct RefineOptions {
   // the cubic by a sixth of the fourth. Measured (docs/track.md, session
   // 17, the three demo motions and a second noise draw): the refined joint
   // centres better in 4 of 4 runs (e.g. 2.4 / 7.4 -> 2.1 / 6.1 mm RMS / max),
-  // frame scores lower in 42 of 46 frames it changed; costs up to one frame
-  // search more per frame and pass (x 1.7-2.1 the refinement's evaluations).
+  // frame scores lower in 42 of the 46 frames it changed at sigma 2.0;
+  // costs up to one frame search more per frame and pass (x 1.7-2.1 the refinement's evaluations).
   // On by default since session 17.
   bool cubic_starts = true;
   // Applied to the written rows after the refinements (track/split.h);

@@ -130,9 +130,6 @@ nlohmann::json JournalHeader(const Session& s, const SessionInputs& in, const st
           {"skip_unchanged", skip_unchanged}};
 }
 
-// Whether row i of `frames` has both neighbours in its run of consecutive
-// frames (RefineStarts starts it midway between them; the smoothness prior
-// pulls it towards that start).
 // A pass's second start of each row, searched besides its first (the
 // neighbours' mean or its own estimate), the lower-scoring estimate kept:
 // the ends' extrapolations (refine.extrapolate_ends) and the interior rows'
@@ -149,6 +146,9 @@ std::vector<std::optional<body::Pose>> SecondStarts(const Session& s, const std:
   return out;
 }
 
+// Whether row i of `frames` has both neighbours in its run of consecutive
+// frames (RefineStarts starts it midway between them; the smoothness prior
+// pulls it towards that start).
 bool BetweenNeighbours(const std::vector<int>& frames, std::size_t i) {
   return i > 0 && i + 1 < frames.size() && frames[i - 1] + 1 == frames[i] && frames[i + 1] == frames[i] + 1;
 }
@@ -483,13 +483,16 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
         std::vector<bool> search(rows, true);
         if (options.skip_unchanged)
           for (std::size_t i = 0; i < previous_starts.size(); ++i) search[i] = starts[i].dof != previous_starts[i].dof;
-        // The second starts, skipped likewise when the same again.
+        // The second starts, skipped likewise when the same again and so is
+        // the objective (a smoothness prior is centred on the first start).
         const std::vector<std::optional<body::Pose>> second_starts = SecondStarts(s, frames, cur.poses);
         std::vector<bool> search_second(rows, false);
-        for (std::size_t i = 0; i < rows; ++i)
-          search_second[i] = second_starts[i] && !(options.skip_unchanged && i < previous_second_starts.size() &&
-                                                  previous_second_starts[i] &&
-                                                  previous_second_starts[i]->dof == second_starts[i]->dof);
+        for (std::size_t i = 0; i < rows; ++i) {
+          const bool same = options.skip_unchanged && i < previous_second_starts.size() && previous_second_starts[i] &&
+                            second_starts[i] && previous_second_starts[i]->dof == second_starts[i]->dof;
+          const bool prior = smoothness > 0 && BetweenNeighbours(frames, i);
+          search_second[i] = second_starts[i] && !(same && !(prior && search[i]));
+        }
         PassState st{cur};
         FramePrefetcher prefetch(in, frames.empty() ? 0 : frames.back() + 1);
         for (std::size_t i = 0; i < rows; ++i) {

@@ -27,6 +27,8 @@ void WriteResults(const test_support::TempDir& dir) {
   }
   io::JointsCsvWriter one(dir.File("one.csv"), {"root"});
   one.Write(0, 0.0, {{0.1, 0.2, 0.9}});
+  io::PoseCsvWriter same_time(dir.File("same_time.csv"), {"root_x"});
+  for (int f = 0; f < 3; ++f) same_time.Write(f, f == 2 ? 0.02 : f / 50.0, {0.1}, 1.0);
   io::JointsCsvWriter uneven(dir.File("uneven.csv"), {"root"});
   for (double t : {0.0, 0.02, 0.05}) uneven.Write(static_cast<int>(t * 50.0 + 0.5), t, {{0.1, 0.2, 0.9}});
 }
@@ -46,7 +48,7 @@ TEST_CASE("export: joints.csv as .trc, pose.csv as .mot") {
   r = Run(dir, "export " + dir.File("pose.csv") + " " + dir.File("pose.mot"));
   REQUIRE(r.code == 0);
   const std::string mot = Slurp(dir.File("pose.mot"));
-  CHECK_THAT(mot, Contains("pose\nversion=1\nnRows=3\nnColumns=5\ninDegrees=yes\nendheader\n"));
+  CHECK_THAT(mot, Contains("ellitrack pose\nversion=1\nnRows=3\nnColumns=5\ninDegrees=yes\nendheader\n"));
   CHECK_THAT(mot, Contains("\n0.040000\t0.20000\t0.20000\t0.90000\t20.000\n"));
 
   r = Run(dir, "export " + dir.File("one.csv") + " " + dir.File("one.trc") + " --rate 25");  // one row: the rate given
@@ -62,6 +64,8 @@ TEST_CASE("export: bad input is one line naming the file, and an existing output
                       dir.File("uneven.csv") + ": line 3: time");
   CHECK(Slurp(dir.File("kept.trc")) == "earlier\n");
   RequireOneLineError(Run(dir, "export " + dir.File("one.csv") + " " + dir.File("kept.trc")), "--rate");
+  RequireOneLineError(Run(dir, "export " + dir.File("same_time.csv") + " " + dir.File("x.mot")),
+                      dir.File("same_time.csv") + ": line 4: time");
   RequireOneLineError(Run(dir, "export " + dir.File("pose.csv") + " " + dir.File("kept.trc")),
                       dir.File("pose.csv") + ": line 1");
   RequireOneLineError(Run(dir, "export " + dir.File("joints.csv") + " " + dir.File("x.mot")),

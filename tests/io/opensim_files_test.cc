@@ -51,8 +51,8 @@ TEST_CASE("trc: OpenSim's header, one marker per joint, frames from 1, metres") 
   CHECK(l[5].empty());
   CHECK(Fields(l[6]) ==
         std::vector<std::string>{"5", "0.066667", "0.10000", "0.20000", "0.90000", "0.15000", "0.25000", "0.50000"});
-  // A joint not computed: empty fields, the row's width kept.
-  CHECK(Fields(l[7]) == std::vector<std::string>{"6", "0.083333", "0.11000", "0.19000", "0.91000", "", "", ""});
+  // A joint not computed: NaN (an empty field at a row's end is dropped by OpenSim's tokenizer).
+  CHECK(l[7] == "6\t0.083333\t0.11000\t0.19000\t0.91000\tNaN\tNaN\tNaN");
 }
 
 TEST_CASE("trc: Y up is a rotation of the world axes (X = x, Y = z, Z = -y)") {
@@ -88,8 +88,12 @@ TEST_CASE("mot: OpenSim storage v1, in degrees, time then the DoF as pose.csv wr
 TEST_CASE("row rate: from the frame numbers and times, refused when the times are not one rate") {
   CHECK(RowRate("j.csv", {0, 1, 2}, {0.0, 0.02, 0.04}) == Approx(50.0));
   CHECK(RowRate("j.csv", {3, 5, 9}, {0.1, 0.1 + 2 / 60.0, 0.1 + 6 / 60.0}) == Approx(60.0));  // gaps
-  CHECK_THROWS_WITH(RowRate("j.csv", {0}, {0.0}), Contains("j.csv: time") && Contains("--rate"));
-  CHECK_THROWS_WITH(RowRate("j.csv", {0, 1}, {0.0, 0.0}), Contains("j.csv: line 3: time"));
+  CHECK_THROWS_WITH(RowRate("j.csv", {0}, {0.0}), Contains("j.csv: line 2: time") && Contains("--rate"));
+  CHECK_THROWS_WITH(RowRate("j.csv", {0, 1}, {0.0, 0.0}), Contains("j.csv: line 3: time") && Contains("not after"));
+  CHECK_THROWS_WITH(RowRate("j.csv", {0, 1, 2}, {0.0, 0.02, 0.01}), Contains("j.csv: line 4: time"));
+  CHECK_THROWS_WITH(RequireIncreasingTimes("j.csv", {0.0, std::nan("")}), Contains("j.csv: line 3: time") &&
+                                                                              Contains("not a finite number"));
+  CHECK_NOTHROW(RequireIncreasingTimes("j.csv", {0.0, 0.5, 0.51}));
   CHECK_THROWS_WITH(RowRate("j.csv", {0, 1, 2}, {0.0, 0.03, 0.04}),
                     Contains("j.csv: line 3: time") && Contains("one frame rate"));
 }

@@ -76,7 +76,7 @@ TEST_CASE("refine journal: a cut-short last line is dropped, the rest is checked
     CHECK_THROWS_WITH(RefineJournal::Resume(path, other, 2),
                       Contains("journal.jsonl: line 1: source_digest") && Contains("\"0100\""));
   }
-  SECTION("a header with a key more (an option on that this run has off) or a key less") {
+  SECTION("this run with a key more (an option on that the journal's run had off) or a key less") {
     nlohmann::json more = header;
     more["cubic_starts"] = true;
     CHECK_THROWS_WITH(RefineJournal::Resume(path, more, 2), Contains("line 1: cubic_starts"));

@@ -592,6 +592,21 @@ TEST_CASE("refine.cubic_starts: a frame between neighbours also searched from th
   // other frames have no cubic start and are searched as without the option.
   CHECK(on_frames[2]["evaluations"].get<long>() > off_frames[2]["evaluations"].get<long>());
   for (std::size_t f : {0u, 1u, 3u, 4u}) CHECK(on_frames[f]["score"] == off_frames[f]["score"]);
+  {  // Under a smoothness pull (both searches compared on it), two passes: found again, and pass 2
+     // searches frame 2 again only when one of frames 0, 1, 3 and 4 (its starts' rows) changed in pass 1.
+    RefineRunOptions pulled = ro;
+    pulled.smoothness = {0.01};
+    pulled.passes = 2;
+    pulled.dir = dir.File("pulled");
+    write_rows(pulled.dir);
+    RunRefine(cubic, pulled);
+    CHECK(errors(pulled.dir).first < 0.05);
+    const nlohmann::json pj = nlohmann::json::parse(ReadFile(pulled.dir + "/refined/summary.json"));
+    REQUIRE(pj["passes"].size() == 2);
+    auto changed = [&](std::size_t f) { return pj["passes"][0]["frames"][f]["improved"].get<bool>(); };
+    CHECK(pj["passes"][1]["frames"][2]["searched"].get<bool>() ==
+          (changed(0) || changed(1) || changed(3) || changed(4)));
+  }
   // The option is in the journal's header (only when on, so that journals
   // written before it existed resume with it off): a resume without it is refused.
   RefineRunOptions resume = ro;
