@@ -70,7 +70,7 @@ void AddExportCommand(CLI::App& app) {
       const io::JointsTable joints = io::ReadJointsCsv(args->input);
       if (joints.rows.empty()) throw InputError(args->input, "line 2", "no rows to export");
       const auto [frames, times] = FramesAndTimes(joints.rows);
-      io::RequireIncreasingTimes(args->input, times);
+      if (args->rate > 0) io::RequireIncreasingTimes(args->input, times);  // RowRate checks them otherwise
       const double rate = args->rate > 0 ? args->rate : io::RowRate(args->input, frames, times);
       io::WriteFileAtomically(args->output,
                               io::TrcText(joints, rate, args->up == "y" ? io::TrcAxes::kYUp : io::TrcAxes::kWorld, name));

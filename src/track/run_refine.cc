@@ -490,8 +490,8 @@ RefineSummary RunRefine(const Session& s, const RefineRunOptions& options) {
         for (std::size_t i = 0; i < rows; ++i) {
           const bool same = options.skip_unchanged && i < previous_second_starts.size() && previous_second_starts[i] &&
                             second_starts[i] && previous_second_starts[i]->dof == second_starts[i]->dof;
-          const bool prior = smoothness > 0 && BetweenNeighbours(frames, i);
-          search_second[i] = second_starts[i] && !(same && !(prior && search[i]));
+          const bool prior_moved = smoothness > 0 && BetweenNeighbours(frames, i) && search[i];
+          search_second[i] = second_starts[i] && (!same || prior_moved);
         }
         PassState st{cur};
         FramePrefetcher prefetch(in, frames.empty() ? 0 : frames.back() + 1);
