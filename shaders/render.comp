@@ -16,8 +16,8 @@ layout(std430, binding = 11) writeonly buffer MaskedTarget { uint masked_target_
 void main() {
   uint local_tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
   if (local_tile >= pc.num_tiles) return;
-  TileRecord tile = tiles[pc.tile_base + local_tile];
-  ViewRecord vw = views[tile.candidate_view % pc.num_views];
+  TileRecord tile = LoadTile(pc.tile_base + local_tile);
+  ViewRecord vw = LoadView(tile.candidate_view % pc.num_views);
   uint u = (tile.origin & 0xFFFFu) + gl_LocalInvocationID.x;
   uint v = (tile.origin >> 16) + gl_LocalInvocationID.y;
   if (u >= vw.width || v >= vw.height) return;
@@ -25,7 +25,7 @@ void main() {
   float best_s = kNoHit;
   uint best_e = 0xFFFFFFFFu;
   for (uint i = 0u; i < tile.list_count; ++i) {
-    uint e = lists[tile.list_offset + i];
+    uint e = ListEntry(tile.list_offset + i);
     ProjectedRecord r = projected[e - pc.record_base];
     float du = fu - r.uc;
     float dv = float(v) - r.vc;

@@ -66,14 +66,14 @@ void main() {
   if (local_tile >= pc.num_tiles) return;  // uniform per tile (no barriers follow)
   uint tile_index = pc.tile_base + local_tile;
   // Every invocation reads the same tile; broadcasting marks the values
-  // subgroup-uniform so loops over the tile's list run in uniform control
-  // flow and their uniform-buffer reads are scalar.
-  TileRecord tile = tiles[tile_index];
+  // subgroup-uniform so the loop over the tile's list and the shading below
+  // run in uniform control flow.
+  TileRecord tile = LoadTile(tile_index);
   tile.candidate_view = subgroupBroadcastFirst(tile.candidate_view);
   tile.origin = subgroupBroadcastFirst(tile.origin);
   tile.list_offset = subgroupBroadcastFirst(tile.list_offset);
   tile.list_count = subgroupBroadcastFirst(tile.list_count);
-  ViewRecord vw = views[tile.candidate_view % pc.num_views];
+  ViewRecord vw = LoadView(tile.candidate_view % pc.num_views);
   uint u = (tile.origin & 0xFFFFu) + gl_LocalInvocationID.x;
   uint v0 = (tile.origin >> 16) + (gl_LocalInvocationID.y % kRowGroups) * 8u;
   float fu = float(u);
@@ -83,8 +83,8 @@ void main() {
   uint best_e0 = kNone, best_e1 = kNone, best_e2 = kNone, best_e3 = kNone;
   uint best_e4 = kNone, best_e5 = kNone, best_e6 = kNone, best_e7 = kNone;
   for (uint i = 0u; i < tile.list_count; ++i) {
-    uint e = lists[tile.list_offset + i];
-    ProjectedRecord r = projected[e - pc.record_base];
+    uint e = ListEntry(tile.list_offset + i);
+    ProjectedRecord r = LoadCoverage(e);
     float du = fu - r.uc;
     DepthTerms t = DepthTermsAt(r, du);
     TEST_ROW(0u, best_s0, best_e0) TEST_ROW(1u, best_s1, best_e1) TEST_ROW(2u, best_s2, best_e2)

@@ -38,10 +38,17 @@ struct TileRecord {
   uint candidate_view, origin, list_offset, list_count;
 };
 
-// Everything read per ellipsoid, per light and per view lives in uniform
-// buffers: SIMD executors such as lavapipe read those far faster than storage
-// buffers (measured 8-10x in the inner loop). Projected records are bound per
-// chunk of candidate-views with a dynamic offset; index = global - pc.record_base.
+// Lights are read from a uniform buffer at constant offsets (scalar loads on
+// SIMD executors such as lavapipe). Everything indexed by a value lavapipe
+// cannot prove uniform (a tile, its list, its view, the ellipsoids in the
+// list) is read through texel buffers instead: lavapipe (Mesa 22) treats only
+// constants and push constants as uniform, reads a uniform buffer at any
+// other index as one gather per member and a storage buffer lane by lane
+// through the stack, but a texel fetch as one gather of 16 bytes per lane
+// (measured on the score shader: tiles and lists -15 % time, views -4 %,
+// the ellipsoids' coverage terms -5 %). render.comp still reads projected
+// records from binding 1, bound per chunk of candidate-views with a dynamic
+// offset; index = global - pc.record_base.
 const uint kMaxProjectedPerChunk = 512u;  // 64 KiB
 const uint kMaxViews = 64u;
 const uint kMaxLights = 8u;
@@ -50,11 +57,8 @@ const uint kMaxLights = 8u;
 // offsets, which SIMD executors read as scalars (measured: half of the score
 // shader's time on lavapipe with a push-constant trip count).
 layout(constant_id = 0) const uint kNumLights = 0u;
-layout(std140, binding = 0) uniform Views { ViewRecord views[kMaxViews]; };
 layout(std140, binding = 1) uniform Projected { ProjectedRecord projected[kMaxProjectedPerChunk]; };
 layout(std140, binding = 2) uniform Lights { LightRecord lights[kMaxLights]; };
-layout(std430, binding = 3) readonly buffer Tiles { TileRecord tiles[]; };
-layout(std430, binding = 4) readonly buffer Lists { uint lists[]; };
 // Per-pixel reads at per-lane addresses go through texel buffers (R32_UINT):
 // texel fetch is a vectorised gather on SIMD executors, storage buffer reads
 // are not. Pixels are packed r | g << 8 | b << 16.
@@ -65,6 +69,42 @@ layout(binding = 5) uniform usamplerBuffer target_texels;           // RGBA32UI:
 layout(binding = 6) uniform usamplerBuffer background_texels;
 layout(binding = 7) uniform usamplerBuffer background_unit_texels;  // RG32UI: bg_rgb, bg_norm units
 layout(binding = 8) uniform usamplerBuffer projected_texels;        // binding 1's buffer as RGBA32UI texels, from record 0
+// Tile records (one RGBA32UI texel each), the tiles' ellipsoid lists (R32UI)
+// and the views (five RGBA32UI texels each): every invocation of a tile reads
+// the same address (see above).
+layout(binding = 3) uniform usamplerBuffer tile_texels;
+layout(binding = 4) uniform usamplerBuffer list_texels;
+layout(binding = 0) uniform usamplerBuffer view_texels;  // ViewRecord = 5 RGBA32UI texels
+
+ViewRecord LoadView(uint i) {
+  int w = int(i * 5u);
+  return ViewRecord(uintBitsToFloat(texelFetch(view_texels, w)), uintBitsToFloat(texelFetch(view_texels, w + 1)),
+                    uintBitsToFloat(texelFetch(view_texels, w + 2)), uintBitsToFloat(texelFetch(view_texels, w + 3)),
+                    texelFetch(view_texels, w + 4).x, texelFetch(view_texels, w + 4).y,
+                    texelFetch(view_texels, w + 4).z, texelFetch(view_texels, w + 4).w);
+}
+
+TileRecord LoadTile(uint i) {
+  uvec4 t = texelFetch(tile_texels, int(i));
+  return TileRecord(t.x, t.y, t.z, t.w);
+}
+uint ListEntry(uint i) { return texelFetch(list_texels, int(i)).r; }
+
+// Coverage and depth terms of global projected record e (its first four
+// texels; the shading record is not read).
+ProjectedRecord LoadCoverage(uint e) {
+  int w = int(e * 8u);
+  vec4 a = uintBitsToFloat(texelFetch(projected_texels, w + 0));
+  vec4 b = uintBitsToFloat(texelFetch(projected_texels, w + 1));
+  vec4 c = uintBitsToFloat(texelFetch(projected_texels, w + 2));
+  vec4 d = uintBitsToFloat(texelFetch(projected_texels, w + 3));
+  ProjectedRecord r;
+  r.uc = a.x; r.vc = a.y; r.a = a.z; r.b = a.w;
+  r.c = b.x; r.f = b.y; r.l0 = b.z; r.l1 = b.w;
+  r.l2 = c.x; r.p0 = c.y; r.p1 = c.z; r.p2 = c.w;
+  r.p3 = d.x; r.p4 = d.y; r.p5 = d.z;
+  return r;
+}
 
 uvec4 TargetTexel(uint px) { return texelFetch(target_texels, int(px)); }
 uint TargetPixel(uint px) { return TargetTexel(px).x; }

@@ -38,11 +38,13 @@ GpuEngine::GpuEngine(VulkanContext& context, const GpuEngineOptions& options)
   // Bindings of shaders/include/records.glsl, then the outputs.
   std::vector<VkDescriptorType>& types = binding_types_;
   types.assign(kCommonBindings + 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-  types[0] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;          // views
+  types[0] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;    // views
   types[1] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC;  // projected records, one window per chunk
   types[2] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;          // lights
-  for (std::size_t i = 5; i < kCommonBindings; ++i)
-    types[i] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;  // per-pixel frame data, projected records as uints
+  for (std::size_t i = 3; i < kCommonBindings; ++i)
+    types[i] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;  // tiles, lists, per-pixel frame data, projected records as uints
+  tiles_.set_texel_format(VK_FORMAT_R32G32B32A32_UINT);  // one TileRecord per texel
+  views_.set_texel_format(VK_FORMAT_R32G32B32A32_UINT);  // five per ViewRecord
   for (int l = 0; l < kMaxLevels; ++l) {
     targets_[l].set_texel_format(VK_FORMAT_R32G32B32A32_UINT);
     background_units_[l].set_texel_format(VK_FORMAT_R32G32_UINT);
@@ -124,21 +126,31 @@ void GpuEngine::RecordChunkedDispatches(VkCommandBuffer cmd, const ComputePipeli
 }
 
 void GpuEngine::UploadBatch(const PreparedBatch& prep, int level, std::size_t extra_bytes) {
-  const std::array<std::pair<const char*, std::size_t>, 5> sizes{{
-      {"projected ellipsoids", prep.projected.size() * sizeof(ProjectedRecord)},
-      {"tiles", prep.tiles.size() * sizeof(TileRecord)},
-      {"tile lists", prep.lists.size() * sizeof(std::uint32_t)},
-      {"tile partial sums", prep.tiles.size() * 5 * sizeof(std::uint32_t)},
-      {"outputs", extra_bytes},
+  // What each input needs: bytes, and the texel size of its texel-buffer
+  // view (0: a storage buffer, limited by maxStorageBufferRange instead).
+  struct Need {
+    const char* what;
+    std::size_t bytes, texel_bytes;
+  };
+  const std::array<Need, 5> sizes{{
+      {"projected ellipsoids", prep.projected.size() * sizeof(ProjectedRecord), 16},
+      {"tiles", prep.tiles.size() * sizeof(TileRecord), sizeof(TileRecord)},
+      {"tile lists", prep.lists.size() * sizeof(std::uint32_t), sizeof(std::uint32_t)},
+      {"tile partial sums", prep.tiles.size() * 5 * sizeof(std::uint32_t), 0},
+      {"outputs", extra_bytes, 0},
   }};
-  const std::size_t range = context_.properties().limits.maxStorageBufferRange;
+  const auto& limits = context_.properties().limits;
   std::size_t total = 0;
-  for (const auto& [what, bytes] : sizes) {
-    total += bytes;
-    if (bytes > range)
-      throw InvalidArgument("batch too large for device '" + context_.device_name() + "': its " + what + " need " +
-                            MiB(bytes) + ", more than one buffer may hold (" + MiB(range) +
+  for (const Need& n : sizes) {
+    total += n.bytes;
+    if (n.texel_bytes == 0 && n.bytes > limits.maxStorageBufferRange)
+      throw InvalidArgument("batch too large for device '" + context_.device_name() + "': its " + n.what + " need " +
+                            MiB(n.bytes) + ", more than one buffer may hold (" + MiB(limits.maxStorageBufferRange) +
                             "); score fewer candidates per batch");
+    if (n.texel_bytes != 0 && n.bytes / n.texel_bytes > limits.maxTexelBufferElements)
+      throw InvalidArgument("batch too large for device '" + context_.device_name() + "': its " + n.what + " need " +
+                            std::to_string(n.bytes / n.texel_bytes) + " texels, more than a texel buffer may hold (" +
+                            std::to_string(limits.maxTexelBufferElements) + "); score fewer candidates per batch");
   }
   const std::size_t budget =
       options_.max_batch_bytes ? options_.max_batch_bytes : static_cast<std::size_t>(context_.device_local_heap_bytes() / 2);
