@@ -9,9 +9,9 @@
 
 layout(local_size_x_id = 1, local_size_y_id = 2) in;  // one pixel per invocation; tile x tile (specialisation)
 
-layout(std430, binding = 9) writeonly buffer ModelImage { uint model_pixels[]; };
-layout(std430, binding = 10) writeonly buffer SegmentImage { uint segment_pixels[]; };
-layout(std430, binding = 11) writeonly buffer MaskedTarget { uint masked_target_pixels[]; };
+layout(std430, binding = 8) writeonly buffer ModelImage { uint model_pixels[]; };
+layout(std430, binding = 9) writeonly buffer SegmentImage { uint segment_pixels[]; };
+layout(std430, binding = 10) writeonly buffer MaskedTarget { uint masked_target_pixels[]; };
 
 void main() {
   uint local_tile = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
@@ -26,7 +26,7 @@ void main() {
   uint best_e = 0xFFFFFFFFu;
   for (uint i = 0u; i < tile.list_count; ++i) {
     uint e = ListEntry(tile.list_offset + i);
-    ProjectedRecord r = projected[e - pc.record_base];
+    ProjectedRecord r = LoadCoverage(e);
     float du = fu - r.uc;
     float dv = float(v) - r.vc;
     float q = CoverAt(r, du, dv);
@@ -41,7 +41,7 @@ void main() {
     segment_pixels[px] = 255u;
     masked_target_pixels[px] = 0u;
   } else {
-    ShadeRecord sh = projected[best_e - pc.record_base].shade;
+    ShadeRecord sh = LoadShade(best_e);
     model_pixels[px] = PackRgb8(Shade(sh, vw, fu, float(v), best_s));
     segment_pixels[px] = sh.segment;
     masked_target_pixels[px] = TargetPixel(px);

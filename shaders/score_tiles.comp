@@ -24,7 +24,7 @@ layout(constant_id = 3) const uint kTilesPerGroup = 1u;
 layout(constant_id = 4) const uint kRowGroups = 2u;
 
 // Zeroed by the host before the dispatch; each subgroup adds its sums.
-layout(std430, binding = 9) buffer Partials { uint partials[]; };
+layout(std430, binding = 8) buffer Partials { uint partials[]; };
 
 const uint kNone = 0xFFFFFFFFu;
 
@@ -45,7 +45,7 @@ const uint kNone = 0xFFFFFFFFu;
   {                                                                                     \
     uint v = v0 + k;                                                                    \
     bool hit = in_x && v < vw.height && best_e != kNone;                                \
-    ShadeRecord sh = LoadShade(hit ? best_e : pc.record_base);               \
+    ShadeRecord sh = LoadShade(hit ? best_e : 0u);               \
     vec3 model = Shade(sh, vw, fu, float(v), hit ? best_s : 1.0);                       \
     uint px = vw.pixel_offset + min(v, vw.height - 1u) * vw.width + min(u, vw.width - 1u); \
     uvec4 tt = TargetTexel(px);                                                         \

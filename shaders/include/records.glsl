@@ -46,18 +46,13 @@ struct TileRecord {
 // other index as one gather per member and a storage buffer lane by lane
 // through the stack, but a texel fetch as one gather of 16 bytes per lane
 // (measured on the score shader: tiles and lists -15 % time, views -4 %,
-// the ellipsoids' coverage terms -5 %). render.comp still reads projected
-// records from binding 1, bound per chunk of candidate-views with a dynamic
-// offset; index = global - pc.record_base.
-const uint kMaxProjectedPerChunk = 512u;  // 64 KiB
-const uint kMaxViews = 64u;
+// the ellipsoids' coverage terms -5 %).
 const uint kMaxLights = 8u;
 // Number of lights, fixed when the pipeline is built (one pipeline per scene):
 // a constant trip count lets the light loop unroll with constant uniform-buffer
 // offsets, which SIMD executors read as scalars (measured: half of the score
 // shader's time on lavapipe with a push-constant trip count).
 layout(constant_id = 0) const uint kNumLights = 0u;
-layout(std140, binding = 1) uniform Projected { ProjectedRecord projected[kMaxProjectedPerChunk]; };
 layout(std140, binding = 2) uniform Lights { LightRecord lights[kMaxLights]; };
 // Per-pixel reads at per-lane addresses go through texel buffers (R32_UINT):
 // texel fetch is a vectorised gather on SIMD executors, storage buffer reads
@@ -68,7 +63,7 @@ layout(std140, binding = 2) uniform Lights { LightRecord lights[kMaxLights]; };
 layout(binding = 5) uniform usamplerBuffer target_texels;           // RGBA32UI: packed target, n(target) r, g, b as float bits
 layout(binding = 6) uniform usamplerBuffer background_texels;
 layout(binding = 7) uniform usamplerBuffer background_unit_texels;  // RG32UI: bg_rgb, bg_norm units
-layout(binding = 8) uniform usamplerBuffer projected_texels;        // binding 1's buffer as RGBA32UI texels, from record 0
+layout(binding = 1) uniform usamplerBuffer projected_texels;        // ProjectedRecord = 8 RGBA32UI texels
 // Tile records (one RGBA32UI texel each), the tiles' ellipsoid lists (R32UI)
 // and the views (five RGBA32UI texels each): every invocation of a tile reads
 // the same address (see above).
@@ -125,8 +120,7 @@ ShadeRecord LoadShade(uint e) {
 
 layout(push_constant) uniform Push {
   uint num_tiles;      // tiles in this dispatch
-  uint tile_base;      // global index of its first tile
-  uint record_base;    // global index of projected[0]
+  uint tile_base;      // index of its first tile
   uint num_views;
   float ambient;
   uint has_background;

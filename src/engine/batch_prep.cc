@@ -574,23 +574,4 @@ std::vector<ViewScore> ReducePartials(const PreparedBatch& prep, std::span<const
   return out;
 }
 
-std::vector<RecordChunk> PlanRecordChunks(const PreparedBatch& prep, std::uint32_t capacity, std::uint32_t align) {
-  const std::uint64_t E = static_cast<std::uint64_t>(prep.per_candidate);
-  const std::uint64_t NV = prep.view_tile_begin.size() - 1;
-  align = std::max<std::uint32_t>(align, 1);
-  std::vector<RecordChunk> chunks;
-  std::uint64_t cv = 0;
-  while (cv < NV) {
-    const std::uint64_t base = (cv * E) / align * align;
-    const std::uint64_t end = std::min<std::uint64_t>(NV, (base + capacity) / E);
-    if (end <= cv)
-      throw InvalidArgument("batch: " + std::to_string(E) + " ellipsoids per candidate exceed the device's uniform "
-                            "buffer window of " + std::to_string(capacity) + " records");
-    if (prep.view_tile_begin[end] > prep.view_tile_begin[cv])
-      chunks.push_back({prep.view_tile_begin[cv], prep.view_tile_begin[end], static_cast<std::uint32_t>(base)});
-    cv = end;
-  }
-  return chunks;
-}
-
 }  // namespace ellitrack::engine

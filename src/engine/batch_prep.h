@@ -21,9 +21,7 @@ namespace ellitrack::engine {
 // executors such as lavapipe: finer culling, one subgroup per tile), 16 on
 // GPUs (32 invocations per workgroup fill a warp).
 inline constexpr int kDefaultTileSize = 16;
-// Projected records per uniform-buffer window (shaders/include/records.glsl).
-inline constexpr std::uint32_t kMaxProjectedPerChunk = 512;  // 64 KiB
-inline constexpr std::size_t kMaxViews = 64;   // views per scene (uniform-buffer array size)
+inline constexpr std::size_t kMaxViews = 64;   // views per scene
 inline constexpr std::size_t kMaxLights = 8;   // lights per scene (uniform-buffer array size)
 inline constexpr double kNearPlane = 1e-3;  // metres; ellipsoids reaching closer to the camera plane are not drawn
 
@@ -98,13 +96,6 @@ struct PreparedBatch {
   BatchStats stats;
 };
 
-// A run of consecutive candidate-views whose projected records fit one
-// uniform-buffer window of `capacity` records starting at record_base.
-struct RecordChunk {
-  std::uint32_t tile_begin, tile_end;  // tiles [tile_begin, tile_end)
-  std::uint32_t record_base;           // first record of the window (multiple of align)
-};
-
 // The reference of an incremental batch: its 5 sums per tile of each view's
 // grid and per view (rgb, norm, bg_rgb, bg_norm, mask pixels).
 struct ReferenceSums {
@@ -136,11 +127,6 @@ ReferenceSums WithTiles(const ReferenceSums& reference, std::span<const TileSums
 // partials) plus each candidate's changes on its tiles.
 std::vector<ViewScore> ReducePartials(const PreparedBatch& prep, std::span<const std::uint32_t> partials,
                                       const ReferenceSums* reference = nullptr);
-
-// Splits a prepared batch into chunks for windows of `capacity` records whose
-// start is a multiple of `align` records. Throws InvalidArgument when one
-// candidate's ellipsoids cannot fit a window.
-std::vector<RecordChunk> PlanRecordChunks(const PreparedBatch& prep, std::uint32_t capacity, std::uint32_t align);
 
 // `views` are the views at the batch's level. all_tiles: emit every tile of
 // every image even when its list is empty (the renderer needs every pixel).

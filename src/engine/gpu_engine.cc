@@ -28,21 +28,12 @@ GpuEngine::GpuEngine(VulkanContext& context, const GpuEngineOptions& options)
   tile_size_ = options_.tile_size ? options_.tile_size : (context_.subgroup_size() <= 8 ? 8 : 16);
   if (tile_size_ != 8 && tile_size_ != 16)
     throw InvalidArgument("GPU engine: tile size must be 8 or 16, not " + std::to_string(tile_size_));
-  const auto& limits = context_.properties().limits;
-  window_records_ = static_cast<std::uint32_t>(
-      std::min<std::uint64_t>(limits.maxUniformBufferRange, kMaxProjectedPerChunk * sizeof(ProjectedRecord)) /
-      sizeof(ProjectedRecord));
-  window_align_ = static_cast<std::uint32_t>(
-      std::max<std::uint64_t>(1, (limits.minUniformBufferOffsetAlignment + sizeof(ProjectedRecord) - 1) /
-                                     sizeof(ProjectedRecord)));
   // Bindings of shaders/include/records.glsl, then the outputs.
   std::vector<VkDescriptorType>& types = binding_types_;
-  types.assign(kCommonBindings + 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-  types[0] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;    // views
-  types[1] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC;  // projected records, one window per chunk
-  types[2] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;          // lights
-  for (std::size_t i = 3; i < kCommonBindings; ++i)
-    types[i] = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;  // tiles, lists, per-pixel frame data, projected records as uints
+  // Every input but the lights is a texel buffer (records.glsl says why).
+  types.assign(kCommonBindings, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER);
+  types[2] = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;  // lights
+  types.resize(kCommonBindings + 3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);  // outputs
   tiles_.set_texel_format(VK_FORMAT_R32G32B32A32_UINT);  // one TileRecord per texel
   views_.set_texel_format(VK_FORMAT_R32G32B32A32_UINT);  // five per ViewRecord
   for (int l = 0; l < kMaxLevels; ++l) {
@@ -50,7 +41,7 @@ GpuEngine::GpuEngine(VulkanContext& context, const GpuEngineOptions& options)
     background_units_[l].set_texel_format(VK_FORMAT_R32G32_UINT);
   }
   no_target_.set_texel_format(VK_FORMAT_R32G32B32A32_UINT);
-  projected_.set_texel_format(VK_FORMAT_R32G32B32A32_UINT);  // LoadShade reads 4 words per fetch
+  projected_.set_texel_format(VK_FORMAT_R32G32B32A32_UINT);  // 8 texels per ProjectedRecord
   no_background_units_ = Buffer(context_, 256);
   no_background_units_.set_texel_format(VK_FORMAT_R32G32_UINT);
   reduce_pipeline_ = std::make_unique<ComputePipeline>(context_, shaders::Reduce(), 3, sizeof(std::uint32_t));
@@ -106,22 +97,18 @@ std::array<Buffer*, GpuEngine::kCommonBindings> GpuEngine::CommonBindings(int le
     target = &no_target_;
   }
   const bool bg = images_ && images_->has_background();
-  return {&views_, &projected_, &lights_, &tiles_, &lists_, target, bg ? &backgrounds_[level] : target,
-          bg ? &background_units_[level] : &no_background_units_, &projected_};
+  return {&views_,  &projected_, &lights_, &tiles_, &lists_, target, bg ? &backgrounds_[level] : target,
+          bg ? &background_units_[level] : &no_background_units_};
 }
 
-void GpuEngine::RecordChunkedDispatches(VkCommandBuffer cmd, const ComputePipeline& pipeline,
-                                        const PreparedBatch& prep, int tiles_per_group) const {
-  for (const RecordChunk& chunk : PlanRecordChunks(prep, window_records_, window_align_)) {
-    const Push push{chunk.tile_end - chunk.tile_begin,
-                    chunk.tile_begin,
-                    chunk.record_base,
-                    static_cast<std::uint32_t>(prep.num_views),
-                    static_cast<float>(lighting_.ambient),
-                    images_ && images_->has_background() ? 1u : 0u};
-    const std::uint32_t offset = chunk.record_base * static_cast<std::uint32_t>(sizeof(ProjectedRecord));
-    const auto per = static_cast<std::uint32_t>(tiles_per_group);
-    pipeline.Dispatch(cmd, (push.num_tiles + per - 1) / per, &push, std::span<const std::uint32_t>(&offset, 1));
+void GpuEngine::RecordDispatch(VkCommandBuffer cmd, const ComputePipeline& pipeline, const PreparedBatch& prep,
+                               int tiles_per_group) const {
+  const auto total = static_cast<std::uint32_t>(prep.tiles.size());
+  const auto per = static_cast<std::uint32_t>(tiles_per_group);
+  for (std::uint32_t begin = 0; begin < total; begin += kTilesPerDispatch) {
+    const Push push{std::min(kTilesPerDispatch, total - begin), begin, static_cast<std::uint32_t>(prep.num_views),
+                    static_cast<float>(lighting_.ambient), images_ && images_->has_background() ? 1u : 0u};
+    pipeline.Dispatch(cmd, (push.num_tiles + per - 1) / per, &push);
   }
 }
 
@@ -160,11 +147,8 @@ void GpuEngine::UploadBatch(const PreparedBatch& prep, int level, std::size_t ex
                           " views need " + MiB(total) + ", the budget is " + MiB(budget) +
                           "; score fewer candidates per batch");
   std::vector<ViewRecord> views = level_view_records_.at(static_cast<std::size_t>(level));
-  views.resize(kMaxViews);
   UploadVector(context_, views_, views);
-  // The last uniform window may reach past the last record: pad.
-  EnsureCapacity(context_, projected_, (prep.projected.size() + window_records_) * sizeof(ProjectedRecord));
-  projected_.Upload(prep.projected.data(), prep.projected.size() * sizeof(ProjectedRecord));
+  UploadVector(context_, projected_, prep.projected);
   UploadVector(context_, tiles_, prep.tiles);
   UploadVector(context_, lists_, prep.lists);
   UploadVector(context_, tile_begin_, prep.view_tile_begin);
@@ -185,15 +169,12 @@ std::vector<ViewScore> GpuEngine::Score(const Batch& batch, BatchStats* stats) {
   const auto common = CommonBindings(batch.level, 0);
   std::copy(common.begin(), common.end(), score_bindings.begin());
   score_bindings[kCommonBindings] = &partials_;
-  std::array<VkDeviceSize, kCommonBindings + 1> ranges;
-  ranges.fill(VK_WHOLE_SIZE);
-  ranges[1] = window_records_ * sizeof(ProjectedRecord);
-  score_pipeline_->Bind(score_bindings, ranges);
+  score_pipeline_->Bind(score_bindings);
   const std::array<Buffer*, 3> reduce_bindings{&tile_begin_, &partials_, &totals_};
   if (!prep.incremental) reduce_pipeline_->Bind(reduce_bindings);  // incremental: summed on the host
   const auto nv32 = static_cast<std::uint32_t>(nv);
   context_.Submit([&](VkCommandBuffer cmd) {
-    RecordChunkedDispatches(cmd, *score_pipeline_, prep, ScoreTilesPerGroup());
+    RecordDispatch(cmd, *score_pipeline_, prep, ScoreTilesPerGroup());
     ComputeBarrier(cmd);
     if (!prep.incremental) reduce_pipeline_->Dispatch(cmd, (nv32 + 63) / 64, &nv32);
     ComputeBarrier(cmd);
@@ -226,12 +207,9 @@ std::vector<Render> GpuEngine::RenderViews(std::span<const Ellipsoid> ellipsoids
   bindings[kCommonBindings] = &render_model_;
   bindings[kCommonBindings + 1] = &render_segment_;
   bindings[kCommonBindings + 2] = &render_masked_;
-  std::array<VkDeviceSize, kCommonBindings + 3> ranges;
-  ranges.fill(VK_WHOLE_SIZE);
-  ranges[1] = window_records_ * sizeof(ProjectedRecord);
-  render_pipeline_->Bind(bindings, ranges);
+  render_pipeline_->Bind(bindings);
   context_.Submit([&](VkCommandBuffer cmd) {
-    RecordChunkedDispatches(cmd, *render_pipeline_, prep, 1);
+    RecordDispatch(cmd, *render_pipeline_, prep, 1);
     ComputeBarrier(cmd);
   });
   return UnpackRenders(level, render_model_.as<const std::uint32_t>(), render_segment_.as<const std::uint32_t>(),

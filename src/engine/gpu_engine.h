@@ -40,24 +40,27 @@ class GpuEngine final : public Engine {
   // Uploads the prepared batch and the level's view records; checks memory.
   void UploadBatch(const PreparedBatch& prep, int level, std::size_t extra_bytes);
   struct Push {  // shaders/include/records.glsl
-    std::uint32_t num_tiles, tile_base, record_base, num_views;
+    std::uint32_t num_tiles, tile_base, num_views;
     float ambient;
     std::uint32_t has_background;
   };
-  static constexpr std::size_t kCommonBindings = 9;  // shaders/include/records.glsl
-  // Buffers of bindings 0..9 for a batch at `level`; `pixels` sizes the
+  static constexpr std::size_t kCommonBindings = 8;  // shaders/include/records.glsl
+  // Buffers of bindings 0..7 for a batch at `level`; `pixels` sizes the
   // stand-ins used when no images are set.
   std::array<Buffer*, kCommonBindings> CommonBindings(int level, std::size_t pixels);
-  // Records one dispatch of `pipeline` per record chunk of `prep`, each
-  // workgroup covering `tiles_per_group` consecutive tiles.
-  void RecordChunkedDispatches(VkCommandBuffer cmd, const ComputePipeline& pipeline, const PreparedBatch& prep,
-                               int tiles_per_group) const;
+  // Records dispatches of `pipeline` over every tile of `prep`, each
+  // workgroup covering `tiles_per_group` consecutive tiles, at most
+  // kTilesPerDispatch tiles per dispatch: lavapipe splits a dispatch's
+  // workgroups into one contiguous block per thread, so one large dispatch
+  // waits for its slowest block (measured at batch 256: 2 080 candidate-views/s
+  // in slices, 1 270-1 920 in one dispatch, varying run to run).
+  void RecordDispatch(VkCommandBuffer cmd, const ComputePipeline& pipeline, const PreparedBatch& prep,
+                      int tiles_per_group) const;
   // Tiles per score_tiles.comp workgroup: four 8x8 tiles (32 invocations,
   // fewer workgroups to launch) or one 16x16 tile.
+  static constexpr std::uint32_t kTilesPerDispatch = 4096;
   int ScoreTilesPerGroup() const { return tile_size_ == 8 ? 4 : 1; }
   std::uint32_t pipeline_lights_ = ~0u;  // light count the score/render pipelines were built for
-  std::uint32_t window_records_ = 0;  // projected records per uniform-buffer window
-  std::uint32_t window_align_ = 1;    // window start alignment, records
 
   VulkanContext& context_;
   GpuEngineOptions options_;

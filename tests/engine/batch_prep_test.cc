@@ -164,37 +164,3 @@ TEST_CASE("Malformed batches are rejected", "[engine][prep]") {
 
 }  // namespace
 }  // namespace ellitrack::engine
-
-namespace ellitrack::engine {
-namespace {
-
-TEST_CASE("Record chunks cover every tile once within aligned windows", "[engine][prep]") {
-  std::mt19937 rng(31);
-  const auto views = synthetic::RingOfViews(3, {0, 0, 1}, 4.0, 0.5, 96, 64, 40.0);
-  const auto ells = synthetic::RandomEllipsoids(rng, 13, {0, 0, 1}, 0.3, 0.05, 0.15);
-  std::vector<Ellipsoid> many;
-  for (int c = 0; c < 40; ++c) many.insert(many.end(), ells.begin(), ells.end());
-  const PreparedBatch prep = PrepareBatch(Batch{40, many}, views);
-  for (std::uint32_t align : {1u, 4u}) {
-    const auto chunks = PlanRecordChunks(prep, 100, align);
-    REQUIRE(chunks.size() > 1);
-    std::uint32_t next_tile = 0;
-    for (const RecordChunk& ch : chunks) {
-      REQUIRE(ch.record_base % align == 0);
-      REQUIRE(ch.tile_begin >= next_tile);
-      for (std::uint32_t t = next_tile; t < ch.tile_begin; ++t) FAIL("tile " << t << " in no chunk");
-      for (std::uint32_t t = ch.tile_begin; t < ch.tile_end; ++t)
-        for (std::uint32_t i = 0; i < prep.tiles[t].list_count; ++i) {
-          const std::uint32_t rec = prep.lists[prep.tiles[t].list_offset + i];
-          REQUIRE(rec >= ch.record_base);
-          REQUIRE(rec < ch.record_base + 100);
-        }
-      next_tile = ch.tile_end;
-    }
-    REQUIRE(next_tile == prep.tiles.size());
-  }
-  CHECK_THROWS_WITH(PlanRecordChunks(prep, 12, 1), Catch::Contains("exceed"));
-}
-
-}  // namespace
-}  // namespace ellitrack::engine
