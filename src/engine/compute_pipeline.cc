@@ -90,15 +90,15 @@ ComputePipeline::~ComputePipeline() {
   if (module_) vkDestroyShaderModule(device_, module_, nullptr);
 }
 
-void ComputePipeline::Bind(std::span<Buffer* const> buffers, std::span<const VkDeviceSize> ranges) {
+void ComputePipeline::Bind(std::span<Buffer* const> buffers) {
   const auto n = static_cast<std::uint32_t>(types_.size());
-  if (buffers.size() != n || (!ranges.empty() && ranges.size() != n))
+  if (buffers.size() != n)
     throw VulkanError("ComputePipeline::Bind: wrong number of buffers");
   std::vector<VkDescriptorBufferInfo> infos(n);
   std::vector<VkBufferView> views(n);
   std::vector<VkWriteDescriptorSet> writes(n);
   for (std::uint32_t i = 0; i < n; ++i) {
-    infos[i] = {buffers[i]->handle(), 0, ranges.empty() ? VK_WHOLE_SIZE : ranges[i]};
+    infos[i] = {buffers[i]->handle(), 0, VK_WHOLE_SIZE};
     writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     writes[i].dstSet = set_;
     writes[i].dstBinding = i;
@@ -114,12 +114,11 @@ void ComputePipeline::Bind(std::span<Buffer* const> buffers, std::span<const VkD
   vkUpdateDescriptorSets(device_, n, writes.data(), 0, nullptr);
 }
 
-void ComputePipeline::Dispatch(VkCommandBuffer cmd, std::uint32_t groups, const void* push_constants,
-                               std::span<const std::uint32_t> dynamic_offsets) const {
+void ComputePipeline::Dispatch(VkCommandBuffer cmd, std::uint32_t groups, const void* push_constants) const {
   if (groups == 0) return;
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set_,
-                          static_cast<std::uint32_t>(dynamic_offsets.size()), dynamic_offsets.data());
+                          0, nullptr);
   if (push_bytes_) vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes_, push_constants);
   const std::uint32_t x = std::min(groups, max_groups_x_);
   const std::uint32_t y = (groups + x - 1) / x;

@@ -1,5 +1,5 @@
 // A compute pipeline built from embedded SPIR-V whose descriptor set 0 holds
-// one buffer per binding 0..n-1 (storage or uniform, as `binding_types`
+// one buffer per binding 0..n-1 (storage, uniform or uniform texel, as `binding_types`
 // says), plus an optional push-constant block. Owns its shader module, layouts, pipeline,
 // descriptor pool and one descriptor set (RAII, not copyable).
 #pragma once
@@ -28,19 +28,16 @@ class ComputePipeline {
   ComputePipeline(const ComputePipeline&) = delete;
   ComputePipeline& operator=(const ComputePipeline&) = delete;
 
-  // Points bindings 0..n-1 at `buffers` (whole ranges; `ranges`, when
-  // given, limits binding i to its first ranges[i] bytes). Call between
+  // Points bindings 0..n-1 at `buffers` (whole buffers). Call between
   // submissions only (the set is not double-buffered).
   // Uniform texel buffer bindings use the buffer's TexelView().
-  void Bind(std::span<Buffer* const> buffers, std::span<const VkDeviceSize> ranges = {});
+  void Bind(std::span<Buffer* const> buffers);
 
   // Records bind + push constants + a dispatch of `groups` workgroups laid out
   // as x = min(groups, max_x), y = ceil(groups / x); shaders rebuild the
   // linear workgroup index as gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x
   // and return when it is >= the count they are given.
-  // `dynamic_offsets`: one per *_DYNAMIC binding, in binding order.
-  void Dispatch(VkCommandBuffer cmd, std::uint32_t groups, const void* push_constants,
-                std::span<const std::uint32_t> dynamic_offsets = {}) const;
+  void Dispatch(VkCommandBuffer cmd, std::uint32_t groups, const void* push_constants) const;
 
  private:
   VkDevice device_;
