@@ -304,41 +304,67 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
     const int tiles_x = out.tiles_x[vi];
     std::vector<std::uint8_t> changed(E, 0);
     for (std::size_t e = 0; e < E; ++e) changed[e] = !(batch.ellipsoids[cand * E + e] == batch.ellipsoids[e]);
-    std::vector<std::uint32_t> touched;                       // global tile indices
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> now;  // (tile, e) of the changed ellipsoids here
-    for (const Box& b : boxes_of[cv])  // only changed ellipsoids have boxes of their own
-      for (std::uint32_t i = b.begin; i < b.end; ++i) {
-        touched.push_back(cells_of[cv][i]);
-        now.emplace_back(cells_of[cv][i], b.e);
-      }
+    // The rectangle of tiles the changed ellipsoids' boxes span, in either
+    // pose (only changed ellipsoids have boxes of their own in boxes_of[cv]).
+    int x0 = tiles_x, y0 = out.tiles_y[vi], x1 = -1, y1 = -1;
+    auto extend = [&](const Box& b) {
+      x0 = std::min(x0, b.tx0), y0 = std::min(y0, b.ty0), x1 = std::max(x1, b.tx1), y1 = std::max(y1, b.ty1);
+    };
+    for (const Box& b : boxes_of[cv]) extend(b);
     for (const Box& b : boxes_of[vi])
-      if (changed[b.e]) touched.insert(touched.end(), cells_of[vi].begin() + b.begin, cells_of[vi].begin() + b.end);
-    std::sort(touched.begin(), touched.end());
-    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-    std::sort(now.begin(), now.end());
-    std::size_t k = 0;  // into `now`
-    for (std::uint32_t cell : touched) {
+      if (changed[b.e]) extend(b);
+    if (x1 < x0) return;
+    const int w = x1 - x0 + 1;
+    auto local = [&](std::uint32_t cell) {
       const int tx = static_cast<int>(cell) % tiles_x, ty = static_cast<int>(cell) / tiles_x;
-      TileRecord tr{static_cast<std::uint32_t>(cv),
-                    static_cast<std::uint32_t>(tx * tile_size) | (static_cast<std::uint32_t>(ty * tile_size) << 16),
-                    static_cast<std::uint32_t>(lists[cv].size()), 0};
-      // Merge the reference's unchanged ellipsoids with this pose's changed ones.
-      const std::span<const std::uint32_t> ref = ref_lists[vi].At(tx, ty);
-      std::size_t r = 0;
-      while (k < now.size() && now[k].first < cell) ++k;
-      for (;;) {
-        while (r < ref.size() && changed[ref[r]]) ++r;
-        const bool have_ref = r < ref.size(), have_now = k < now.size() && now[k].first == cell;
-        if (!have_ref && !have_now) break;
-        const std::uint32_t e = have_ref && (!have_now || ref[r] < now[k].second) ? ref[r++] : now[k++].second;
-        lists[cv].push_back(static_cast<std::uint32_t>(cv * E + e));
-        ++tr.list_count;
+      return static_cast<std::size_t>((ty - y0) * w + (tx - x0));
+    };
+    // Per tile of the rectangle: touched in either pose, and this pose's
+    // changed ellipsoids there (counting sort; boxes come in ellipsoid order,
+    // so each tile's entries ascend).
+    const std::size_t area = static_cast<std::size_t>(w) * static_cast<std::size_t>(y1 - y0 + 1);
+    std::vector<std::uint8_t> touched(area, 0);
+    std::vector<std::uint32_t> now_begin(area + 1, 0);
+    for (const Box& b : boxes_of[vi])
+      if (changed[b.e])
+        for (std::uint32_t i = b.begin; i < b.end; ++i) touched[local(cells_of[vi][i])] = 1;
+    for (const Box& b : boxes_of[cv])
+      for (std::uint32_t i = b.begin; i < b.end; ++i) {
+        const std::size_t t = local(cells_of[cv][i]);
+        touched[t] = 1;
+        ++now_begin[t + 1];
       }
-      const std::uint32_t w = static_cast<std::uint32_t>(std::min(tile_size, view.width - tx * tile_size));
-      const std::uint32_t h = static_cast<std::uint32_t>(std::min(tile_size, view.height - ty * tile_size));
-      performed[cv] += static_cast<std::uint64_t>(w) * h * tr.list_count;
-      tiles[cv].push_back(tr);
+    for (std::size_t t = 0; t < area; ++t) now_begin[t + 1] += now_begin[t];
+    std::vector<std::uint32_t> now(now_begin[area]);
+    {
+      std::vector<std::uint32_t> fill(now_begin.begin(), now_begin.end() - 1);
+      for (const Box& b : boxes_of[cv])
+        for (std::uint32_t i = b.begin; i < b.end; ++i) now[fill[local(cells_of[cv][i])]++] = b.e;
     }
+    for (int ty = y0; ty <= y1; ++ty)
+      for (int tx = x0; tx <= x1; ++tx) {  // row-major
+        const std::size_t t = static_cast<std::size_t>((ty - y0) * w + (tx - x0));
+        if (!touched[t]) continue;
+        TileRecord tr{static_cast<std::uint32_t>(cv),
+                      static_cast<std::uint32_t>(tx * tile_size) | (static_cast<std::uint32_t>(ty * tile_size) << 16),
+                      static_cast<std::uint32_t>(lists[cv].size()), 0};
+        // Merge the reference's unchanged ellipsoids with this pose's changed ones.
+        const std::span<const std::uint32_t> ref = ref_lists[vi].At(tx, ty);
+        std::size_t r = 0, k = now_begin[t];
+        const std::size_t k_end = now_begin[t + 1];
+        for (;;) {
+          while (r < ref.size() && changed[ref[r]]) ++r;
+          const bool have_ref = r < ref.size(), have_now = k < k_end;
+          if (!have_ref && !have_now) break;
+          const std::uint32_t e = have_ref && (!have_now || ref[r] < now[k]) ? ref[r++] : now[k++];
+          lists[cv].push_back(static_cast<std::uint32_t>(cv * E + e));
+          ++tr.list_count;
+        }
+        const std::uint32_t tw = static_cast<std::uint32_t>(std::min(tile_size, view.width - tx * tile_size));
+        const std::uint32_t th = static_cast<std::uint32_t>(std::min(tile_size, view.height - ty * tile_size));
+        performed[cv] += static_cast<std::uint64_t>(tw) * th * tr.list_count;
+        tiles[cv].push_back(tr);
+      }
   };
 
   auto process = [&](std::size_t cv) {
