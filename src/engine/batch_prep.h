@@ -40,7 +40,9 @@ static_assert(sizeof(ShadeRecord) == 64);
 //   camera depth  s =  (-(l0 + l1 du + l2 dv) - sqrt(q))
 //                      / (p0 + p1 du + p2 dv + p3 du^2 + p4 du dv + p5 dv^2)   (metres along z_cam)
 // `shade` is the ellipsoid's shading data (repeated in every view so that one
-// uniform-buffer window holds everything the shaders read per ellipsoid).
+// record holds everything the shaders read per ellipsoid). The shaders read
+// records as eight RGBA32UI texels: the coverage and depth terms from texels
+// 0-3, `shade` from texels 4-7 (shaders/include/records.glsl).
 struct alignas(16) ProjectedRecord {
   float uc, vc, a, b;
   float c, f, l0, l1;
@@ -60,7 +62,7 @@ struct alignas(16) ViewRecord {
   float centre[4];
   std::uint32_t width, height, pixel_offset, pad;  // pixel_offset: first pixel of this view in the image buffers
 };
-static_assert(sizeof(ViewRecord) == 80);
+static_assert(sizeof(ViewRecord) == 80);  // five RGBA32UI texels (records.glsl LoadView)
 
 struct alignas(16) LightRecord {
   float position[4];   // xyz world (m)
@@ -71,13 +73,15 @@ struct alignas(16) LightRecord {
 };
 static_assert(sizeof(LightRecord) == 48);
 
-// A tile (PreparedBatch::tile_size square) of one candidate-view and the ellipsoids that may cover it.
+// A tile (PreparedBatch::tile_size square) of one candidate-view and the
+// ellipsoids that may cover it; one RGBA32UI texel (records.glsl LoadTile).
 struct TileRecord {
   std::uint32_t candidate_view;  // candidate * num_views + view
   std::uint32_t origin;          // x | (y << 16), pixels
   std::uint32_t list_offset;     // into PreparedBatch::lists
   std::uint32_t list_count;
 };
+static_assert(sizeof(TileRecord) == 16);
 
 struct PreparedBatch {
   int num_candidates = 0;
