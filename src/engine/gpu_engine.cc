@@ -127,6 +127,8 @@ void GpuEngine::UploadBatch(const PreparedBatch& prep, int level, std::size_t ex
       {"outputs", extra_bytes, 0},
   }};
   const auto& limits = context_.properties().limits;
+  const std::size_t max_texels =
+      options_.max_texel_elements ? options_.max_texel_elements : std::size_t{limits.maxTexelBufferElements};
   std::size_t total = 0;
   for (const Need& n : sizes) {
     total += n.bytes;
@@ -134,10 +136,10 @@ void GpuEngine::UploadBatch(const PreparedBatch& prep, int level, std::size_t ex
       throw InvalidArgument("batch too large for device '" + context_.device_name() + "': its " + n.what + " need " +
                             MiB(n.bytes) + ", more than one buffer may hold (" + MiB(limits.maxStorageBufferRange) +
                             "); score fewer candidates per batch");
-    if (n.texel_bytes != 0 && n.bytes / n.texel_bytes > limits.maxTexelBufferElements)
+    if (n.texel_bytes != 0 && n.bytes / n.texel_bytes > max_texels)
       throw InvalidArgument("batch too large for device '" + context_.device_name() + "': its " + n.what + " need " +
                             std::to_string(n.bytes / n.texel_bytes) + " texels, more than a texel buffer may hold (" +
-                            std::to_string(limits.maxTexelBufferElements) + "); score fewer candidates per batch");
+                            std::to_string(max_texels) + "); score fewer candidates per batch");
   }
   const std::size_t budget =
       options_.max_batch_bytes ? options_.max_batch_bytes : static_cast<std::size_t>(context_.device_local_heap_bytes() / 2);

@@ -19,6 +19,9 @@ struct GpuEngineOptions {
   // Largest memory one batch may use, bytes; 0: the device's limit (half the
   // largest device-local heap, and maxStorageBufferRange per buffer).
   std::size_t max_batch_bytes = 0;
+  // Most texels one texel-buffer input (tiles, lists, records) may hold; 0:
+  // the device's maxTexelBufferElements.
+  std::size_t max_texel_elements = 0;
   // Pixels per tile side (8 or 16); 0: 8 where the device's subgroups have
   // at most 8 lanes (CPU SIMD executors), else 16.
   int tile_size = 0;

@@ -215,6 +215,14 @@ TEST_CASE("Bad input gives clear errors", "[engine][gpu]") {
     REQUIRE_THROWS_WITH(tight.Score(Batch{200, many}), Catch::Contains("batch too large"));
     REQUIRE_NOTHROW(tight.Score(Batch{1, scene.truth}));
   }
+  SECTION("batch with more texels than a texel buffer holds") {
+    GpuEngine tight(TestContext(), GpuEngineOptions{.max_texel_elements = 4096});
+    tight.SetScene(scene.views, scene.lighting);
+    tight.SetImages(Images(scene, false));
+    const auto many = MakeCandidates(19, scene.truth, 200);  // 200 x 3 views x (records: 8 texels each)
+    REQUIRE_THROWS_WITH(tight.Score(Batch{200, many}), Catch::Contains("texels") && Catch::Contains("4096"));
+    REQUIRE_NOTHROW(tight.Score(Batch{1, scene.truth}));
+  }
   RequireNoValidationMessages();
 }
 
