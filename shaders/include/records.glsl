@@ -73,10 +73,10 @@ layout(binding = 0) uniform usamplerBuffer view_texels;  // ViewRecord = 5 RGBA3
 
 ViewRecord LoadView(uint i) {
   int w = int(i * 5u);
+  uvec4 sizes = texelFetch(view_texels, w + 4);  // width, height, pixel_offset, pad
   return ViewRecord(uintBitsToFloat(texelFetch(view_texels, w)), uintBitsToFloat(texelFetch(view_texels, w + 1)),
                     uintBitsToFloat(texelFetch(view_texels, w + 2)), uintBitsToFloat(texelFetch(view_texels, w + 3)),
-                    texelFetch(view_texels, w + 4).x, texelFetch(view_texels, w + 4).y,
-                    texelFetch(view_texels, w + 4).z, texelFetch(view_texels, w + 4).w);
+                    sizes.x, sizes.y, sizes.z, sizes.w);
 }
 
 TileRecord LoadTile(uint i) {

@@ -148,8 +148,7 @@ void GpuEngine::UploadBatch(const PreparedBatch& prep, int level, std::size_t ex
                           std::to_string(prep.num_candidates) + " candidates x " + std::to_string(prep.num_views) +
                           " views need " + MiB(total) + ", the budget is " + MiB(budget) +
                           "; score fewer candidates per batch");
-  std::vector<ViewRecord> views = level_view_records_.at(static_cast<std::size_t>(level));
-  UploadVector(context_, views_, views);
+  UploadVector(context_, views_, level_view_records_.at(static_cast<std::size_t>(level)));
   UploadVector(context_, projected_, prep.projected);
   UploadVector(context_, tiles_, prep.tiles);
   UploadVector(context_, lists_, prep.lists);
