@@ -97,7 +97,7 @@ std::array<Buffer*, GpuEngine::kCommonBindings> GpuEngine::CommonBindings(int le
     target = &no_target_;
   }
   const bool bg = images_ && images_->has_background();
-  return {&views_,  &projected_, &lights_, &tiles_, &lists_, target, bg ? &backgrounds_[level] : target,
+  return {&views_, &projected_, &lights_, &tiles_, &lists_, target, bg ? &backgrounds_[level] : target,
           bg ? &background_units_[level] : &no_background_units_};
 }
 

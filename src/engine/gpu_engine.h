@@ -51,6 +51,7 @@ class GpuEngine final : public Engine {
   // Buffers of bindings 0..7 for a batch at `level`; `pixels` sizes the
   // stand-ins used when no images are set.
   std::array<Buffer*, kCommonBindings> CommonBindings(int level, std::size_t pixels);
+  static constexpr std::uint32_t kTilesPerDispatch = 4096;
   // Records dispatches of `pipeline` over every tile of `prep`, each
   // workgroup covering `tiles_per_group` consecutive tiles, at most
   // kTilesPerDispatch tiles per dispatch: lavapipe splits a dispatch's
@@ -61,7 +62,6 @@ class GpuEngine final : public Engine {
                       int tiles_per_group) const;
   // Tiles per score_tiles.comp workgroup: four 8x8 tiles (32 invocations,
   // fewer workgroups to launch) or one 16x16 tile.
-  static constexpr std::uint32_t kTilesPerDispatch = 4096;
   int ScoreTilesPerGroup() const { return tile_size_ == 8 ? 4 : 1; }
   std::uint32_t pipeline_lights_ = ~0u;  // light count the score/render pipelines were built for
 
