@@ -399,14 +399,22 @@ PreparedBatch PrepareBatch(const Batch& batch, std::span<const View> views, bool
       if (bb[0] > bb[2] || bb[1] > bb[3]) continue;  // off-image
       Box b{static_cast<std::uint32_t>(e), bb[0] / tile_size, bb[1] / tile_size, bb[2] / tile_size, bb[3] / tile_size,
             static_cast<std::uint32_t>(cells.size()), 0};
-      for (int ty = b.ty0; ty <= b.ty1; ++ty)
-        for (int tx = b.tx0; tx <= b.tx1; ++tx) {
-          const double u0 = tx * tile_size, v0 = ty * tile_size;
-          const double u1 = std::min((tx + 1) * tile_size, view.width) - 1;
-          const double v1 = std::min((ty + 1) * tile_size, view.height) - 1;
-          if (!batch.culling || EllipseMayTouch(rec, u0, v0, u1, v1))
-            cells.push_back(static_cast<std::uint32_t>(ty * tiles_x + tx));
+      for (int ty = b.ty0; ty <= b.ty1; ++ty) {
+        const double v0 = ty * tile_size, v1 = std::min((ty + 1) * tile_size, view.height) - 1;
+        auto may_touch = [&](int tx) {
+          return EllipseMayTouch(rec, tx * tile_size, v0, std::min((tx + 1) * tile_size, view.width) - 1, v1);
+        };
+        // The tiles of a row that the ellipse may touch are contiguous (the
+        // maximum of a concave q over a sliding window is unimodal), so
+        // only the ends are tested; a tile kept between them that rounding
+        // would have dropped costs time, not correctness.
+        int lo = b.tx0, hi = b.tx1;
+        if (batch.culling) {
+          while (lo <= hi && !may_touch(lo)) ++lo;
+          while (hi > lo && !may_touch(hi)) --hi;
         }
+        for (int tx = lo; tx <= hi; ++tx) cells.push_back(static_cast<std::uint32_t>(ty * tiles_x + tx));
+      }
       b.end = static_cast<std::uint32_t>(cells.size());
       if (b.end == b.begin) continue;  // the box's corners only
       boxes.push_back(b);
