@@ -22,7 +22,7 @@ void main() {
   uint v = (tile.origin >> 16) + gl_LocalInvocationID.y;
   if (u >= vw.width || v >= vw.height) return;
   float fu = float(u);
-  DepthFraction best = kNoDepth;
+  float best_s = kNoHit;
   uint best_e = 0xFFFFFFFFu;
   for (uint i = 0u; i < tile.list_count; ++i) {
     uint e = ListEntry(tile.list_offset + i);
@@ -30,10 +30,9 @@ void main() {
     float du = fu - r.uc;
     float dv = float(v) - r.vc;
     float q = CoverAt(r, du, dv);
-    DepthFraction d = DepthFractionAt(r, DepthTermsAt(r, du), dv, q);
-    bool hit = q >= 0.0 && Nearer(d, best);
-    best.num = hit ? d.num : best.num;
-    best.den = hit ? d.den : best.den;
+    float s = DepthAt(r, DepthTermsAt(r, du), dv, q);
+    bool hit = q >= 0.0 && s > 0.0 && s < best_s;
+    best_s = hit ? s : best_s;
     best_e = hit ? e : best_e;
   }
   uint px = vw.pixel_offset + v * vw.width + u;
@@ -43,7 +42,7 @@ void main() {
     masked_target_pixels[px] = 0u;
   } else {
     ShadeRecord sh = LoadShade(best_e);
-    model_pixels[px] = PackRgb8(Shade(sh, vw, fu, float(v), Depth(best)));
+    model_pixels[px] = PackRgb8(Shade(sh, vw, fu, float(v), best_s));
     segment_pixels[px] = sh.segment;
     masked_target_pixels[px] = TargetPixel(px);
   }

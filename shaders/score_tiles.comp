@@ -28,26 +28,25 @@ layout(std430, binding = 8) buffer Partials { uint partials[]; };
 
 const uint kNone = 0xFFFFFFFFu;
 
-#define TEST_ROW(k, best, best_e)                             \
+#define TEST_ROW(k, best_s, best_e)                                           \
   {                                                           \
-    float dv = float(v0 + k) - r.vc;                          \
+    float dv = float(v0 + k) - r.vc;                       \
     float q = CoverAt(r, du, dv);                             \
-    DepthFraction d = DepthFractionAt(r, t, dv, q);           \
-    bool hit = q >= 0.0 && Nearer(d, best);                   \
-    best.num = hit ? d.num : best.num;                        \
-    best.den = hit ? d.den : best.den;                        \
-    best_e = hit ? e : best_e;                                \
+    float s = DepthAt(r, t, dv, q);                           \
+    bool hit = q >= 0.0 && s > 0.0 && s < best_s;          \
+    best_s = hit ? s : best_s;                          \
+    best_e = hit ? e : best_e;                          \
   }
 
 // Shades and scores row k. Runs in uniform control flow (no branch around
 // it), so the light loop's uniform-buffer reads stay scalar on SIMD
 // executors; rows without a hit are masked by selects.
-#define ACCUMULATE(k, best, best_e)                                                     \
+#define ACCUMULATE(k, best_s, best_e)                                                   \
   {                                                                                     \
     uint v = v0 + k;                                                                    \
     bool hit = in_x && v < vw.height && best_e != kNone;                                \
     ShadeRecord sh = LoadShade(hit ? best_e : 0u);               \
-    vec3 model = Shade(sh, vw, fu, float(v), hit ? Depth(best) : 1.0);                  \
+    vec3 model = Shade(sh, vw, fu, float(v), hit ? best_s : 1.0);                       \
     uint px = vw.pixel_offset + min(v, vw.height - 1u) * vw.width + min(u, vw.width - 1u); \
     uvec4 tt = TargetTexel(px);                                                         \
     vec2 d = ColourDifference(model, UnpackRgb8(tt.x), uintBitsToFloat(tt.yzw));        \
@@ -79,8 +78,8 @@ void main() {
   uint v0 = (tile.origin >> 16) + (gl_LocalInvocationID.y % kRowGroups) * 8u;
   float fu = float(u);
 
-  DepthFraction best0 = kNoDepth, best1 = kNoDepth, best2 = kNoDepth, best3 = kNoDepth;
-  DepthFraction best4 = kNoDepth, best5 = kNoDepth, best6 = kNoDepth, best7 = kNoDepth;
+  float best_s0 = kNoHit, best_s1 = kNoHit, best_s2 = kNoHit, best_s3 = kNoHit;
+  float best_s4 = kNoHit, best_s5 = kNoHit, best_s6 = kNoHit, best_s7 = kNoHit;
   uint best_e0 = kNone, best_e1 = kNone, best_e2 = kNone, best_e3 = kNone;
   uint best_e4 = kNone, best_e5 = kNone, best_e6 = kNone, best_e7 = kNone;
   for (uint i = 0u; i < tile.list_count; ++i) {
@@ -88,16 +87,16 @@ void main() {
     ProjectedRecord r = LoadCoverage(e);
     float du = fu - r.uc;
     DepthTerms t = DepthTermsAt(r, du);
-    TEST_ROW(0u, best0, best_e0) TEST_ROW(1u, best1, best_e1) TEST_ROW(2u, best2, best_e2)
-    TEST_ROW(3u, best3, best_e3) TEST_ROW(4u, best4, best_e4) TEST_ROW(5u, best5, best_e5)
-    TEST_ROW(6u, best6, best_e6) TEST_ROW(7u, best7, best_e7)
+    TEST_ROW(0u, best_s0, best_e0) TEST_ROW(1u, best_s1, best_e1) TEST_ROW(2u, best_s2, best_e2)
+    TEST_ROW(3u, best_s3, best_e3) TEST_ROW(4u, best_s4, best_e4) TEST_ROW(5u, best_s5, best_e5)
+    TEST_ROW(6u, best_s6, best_e6) TEST_ROW(7u, best_s7, best_e7)
   }
 
   uint acc0 = 0u, acc1 = 0u, acc2 = 0u, acc3 = 0u, acc4 = 0u;
   bool in_x = u < vw.width;
-  ACCUMULATE(0u, best0, best_e0) ACCUMULATE(1u, best1, best_e1) ACCUMULATE(2u, best2, best_e2)
-  ACCUMULATE(3u, best3, best_e3) ACCUMULATE(4u, best4, best_e4) ACCUMULATE(5u, best5, best_e5)
-  ACCUMULATE(6u, best6, best_e6) ACCUMULATE(7u, best7, best_e7)
+  ACCUMULATE(0u, best_s0, best_e0) ACCUMULATE(1u, best_s1, best_e1) ACCUMULATE(2u, best_s2, best_e2)
+  ACCUMULATE(3u, best_s3, best_e3) ACCUMULATE(4u, best_s4, best_e4) ACCUMULATE(5u, best_s5, best_e5)
+  ACCUMULATE(6u, best_s6, best_e6) ACCUMULATE(7u, best_s7, best_e7)
 
   // Integer sums: exact and independent of order, so the subgroups' atomic
   // adds give the same partials on every run and every device.

@@ -35,35 +35,12 @@ DepthTerms DepthTermsAt(ProjectedRecord r, float du) {
   return DepthTerms(lin_u, quad_u, quad_v);
 }
 
-// Camera depth (metres) of the near intersection where q = CoverAt(...) >= 0,
-// as the fraction num / den (for q < 0 the value is meaningless; callers
-// test q first). den > 0 wherever the ellipse is bounded, so hits compare
-// without dividing (Nearer) and only a pixel's nearest is divided (Depth):
-// one division per pixel instead of one per pixel and ellipsoid.
-struct DepthFraction {
-  float num;  // -(l0 + l1 du + l2 dv) - sqrt(q)
-  float den;  // p0 + p1 du + p3 du^2 + dv (p2 + p4 du + p5 dv)
-};
-
-const DepthFraction kNoDepth = DepthFraction(kNoHit, 1.0);
-
-DepthFraction DepthFractionAt(ProjectedRecord r, DepthTerms t, float dv, float q) {
+// Camera depth (metres) of the near intersection where q = CoverAt(...) >= 0;
+// for q < 0 the value is meaningless (callers test q first).
+float DepthAt(ProjectedRecord r, DepthTerms t, float dv, float q) {
   precise float lin = t.lin_u + r.l2 * dv;
-  precise float den = t.quad_u + dv * (t.quad_v + r.p5 * dv);
-  precise float num = -lin - sqrt(max(q, 0.0));
-  return DepthFraction(num, den);
-}
-
-// Whether depth d is in front of the camera and nearer than best (d.den > 0:
-// a non-positive den, from rounding in a degenerate view, is never a hit).
-bool Nearer(DepthFraction d, DepthFraction best) {
-  precise float a = d.num * best.den;
-  precise float b = best.num * d.den;
-  return d.num > 0.0 && a < b;
-}
-
-float Depth(DepthFraction d) {
-  precise float s = d.num / d.den;
+  precise float quad = t.quad_u + dv * (t.quad_v + r.p5 * dv);
+  precise float s = (-lin - sqrt(max(q, 0.0))) / quad;
   return s;
 }
 
@@ -106,7 +83,7 @@ vec3 Shade(ShadeRecord sh, ViewRecord vw, float u, float v, float s) {
 
 vec3 NormalisedColour(vec3 c) {
   float s = c.r + c.g + c.b;
-  return s > 0.0 ? c * (1.0 / s) : vec3(1.0 / 3.0);
+  return s > 0.0 ? c / s : vec3(1.0 / 3.0);
 }
 
 // |a - b| summed over R, G, B (x) and over normalised R, G, B (y); nb = n(b),

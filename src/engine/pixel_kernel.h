@@ -35,33 +35,16 @@ inline DepthTerms DepthTermsAt(const ProjectedRecord& r, float du) {
   return {r.l0 + r.l1 * du, r.p0 + r.p1 * du + r.p3 * du * du, r.p2 + r.p4 * du};
 }
 
-// Camera depth (m) of the near intersection where q = CoverAt(...) >= 0, as
-// the fraction num / den (raycast.glsl DepthFraction): den > 0 wherever the
-// ellipse is bounded, so hits compare without dividing (Nearer) and only a
-// pixel's nearest is divided (Depth).
-struct DepthFraction {
-  float num, den;
-};
-
-inline constexpr DepthFraction kNoDepth{kNoHit, 1.0f};
-
-inline DepthFraction DepthFractionAt(const ProjectedRecord& r, const DepthTerms& t, float dv, float q) {
+// Camera depth (m) of the near intersection where q = CoverAt(...) >= 0.
+inline float DepthAt(const ProjectedRecord& r, const DepthTerms& t, float dv, float q) {
   const float lin = t.lin_u + r.l2 * dv;
-  const float den = t.quad_u + dv * (t.quad_v + r.p5 * dv);
-  return {-lin - std::sqrt(std::max(q, 0.0f)), den};
+  const float quad = t.quad_u + dv * (t.quad_v + r.p5 * dv);
+  return (-lin - std::sqrt(std::max(q, 0.0f))) / quad;
 }
 
-inline DepthFraction DepthFractionAt(const ProjectedRecord& r, float du, float dv, float q) {
-  return DepthFractionAt(r, DepthTermsAt(r, du), dv, q);
+inline float DepthAt(const ProjectedRecord& r, float du, float dv, float q) {
+  return DepthAt(r, DepthTermsAt(r, du), dv, q);
 }
-
-// Whether depth d is in front of the camera and nearer than best (a
-// non-positive den, from rounding in a degenerate view, is never a hit).
-inline bool Nearer(const DepthFraction& d, const DepthFraction& best) {
-  return d.num > 0.0f && d.num * best.den < best.num * d.den;
-}
-
-inline float Depth(const DepthFraction& d) { return d.num / d.den; }
 
 inline glm::vec3 UnpackRgb8(std::uint32_t p) {
   constexpr float k = 1.0f / 255.0f;
@@ -116,7 +99,7 @@ inline glm::vec3 Shade(const ShadeRecord& sh, const ViewRecord& vw, std::span<co
 
 inline glm::vec3 NormalisedColour(glm::vec3 c) {
   const float s = c.r + c.g + c.b;
-  return s > 0.0f ? c * (1.0f / s) : glm::vec3(1.0f / 3.0f);  // one division, as the shaders
+  return s > 0.0f ? c / s : glm::vec3(1.0f / 3.0f);
 }
 
 // |a - b| summed over R, G, B (x) and over normalised R, G, B (y); nb = n(b)
@@ -135,7 +118,7 @@ inline std::uint32_t ToUnits(float x) { return static_cast<std::uint32_t>(x * 65
 // (kNoEllipsoid when nothing covers the pixel).
 inline void NearestHit(const PreparedBatch& prep, const TileRecord& tile, std::uint32_t u, std::uint32_t v,
                        float& best_s, std::uint32_t& best_e) {
-  DepthFraction best = kNoDepth;
+  best_s = kNoHit;
   best_e = kNoEllipsoid;
   const float fu = static_cast<float>(u);
   for (std::uint32_t i = 0; i < tile.list_count; ++i) {
@@ -144,13 +127,12 @@ inline void NearestHit(const PreparedBatch& prep, const TileRecord& tile, std::u
     const float du = fu - r.uc;
     const float dv = static_cast<float>(v) - r.vc;
     const float q = CoverAt(r, du, dv);
-    const DepthFraction d = DepthFractionAt(r, du, dv, q);
-    if (q >= 0.0f && Nearer(d, best)) {
-      best = d;
+    const float s = DepthAt(r, du, dv, q);
+    if (q >= 0.0f && s > 0.0f && s < best_s) {
+      best_s = s;
       best_e = e;
     }
   }
-  best_s = Depth(best);
 }
 
 }  // namespace ellitrack::engine::kernel

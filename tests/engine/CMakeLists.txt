@@ -4,4 +4,3 @@ ellitrack_add_test(engine batch_prep SOURCES batch_prep_test.cc LIBS ellitrack_e
 ellitrack_add_test(engine frame_images SOURCES frame_images_test.cc LIBS ellitrack_engine)
 ellitrack_add_test(engine context SOURCES context_test.cc LIBS ellitrack_engine)
 ellitrack_add_test(engine benchmark SOURCES benchmark_test.cc LIBS ellitrack_engine)
-ellitrack_add_test(engine pixel_kernel SOURCES pixel_kernel_test.cc LIBS ellitrack_engine)

@@ -51,9 +51,7 @@ TEST_CASE("Projected quadratic agrees with exact ray casting", "[engine][prep]")
             REQUIRE(u <= bb[2]);
             REQUIRE(v >= bb[1]);
             REQUIRE(v <= bb[3]);
-            const kernel::DepthFraction f = kernel::DepthFractionAt(r, float(u) - r.uc, float(v) - r.vc, q);
-            REQUIRE(f.den > 0.0f);  // what kernel::Nearer relies on
-            const float s = kernel::Depth(f);
+            const float s = kernel::DepthAt(r, float(u) - r.uc, float(v) - r.vc, q);
             REQUIRE(std::abs(double(s) - depth) < 1e-4 * depth + 1e-5);
           }
         }
