@@ -55,11 +55,20 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
     if (!out) throw InputError(temp, "", "cannot open for writing");
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
     out.flush();
-    if (!out) throw InputError(temp, "", "write failed (disk full?)");
+    if (!out) {
+      out.close();
+      std::error_code ignored;
+      std::filesystem::remove(temp, ignored);  // a failed write leaves nothing behind
+      throw InputError(temp, "", "write failed (disk full?)");
+    }
   }
   std::error_code ec;
   std::filesystem::rename(temp, path, ec);
-  if (ec) throw InputError(path, "", "cannot replace with " + temp + ": " + ec.message());
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(temp, ignored);
+    throw InputError(path, "", "cannot replace with " + temp + ": " + ec.message());
+  }
 }
 
 SummaryJson::SummaryJson(std::string path) : path_(std::move(path)) {}

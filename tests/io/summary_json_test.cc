@@ -64,3 +64,12 @@ TEST_CASE("bad summary files are refused") {
   CHECK_THROWS_WITH(SummaryJson::Load(p), p + ": frames[0].score: missing");
   CHECK_THROWS_AS(SummaryJson(dir.File("no/dir/s.json")).Write(), InputError);
 }
+
+TEST_CASE("a file that cannot be replaced is refused, and no temporary is left") {
+  testing::TempDir dir;
+  const std::string p = dir.File("taken");
+  std::filesystem::create_directory(p);  // a folder where the file should go
+  CHECK_THROWS_WITH(WriteFileAtomically(p, "text"), Catch::StartsWith(p + ": cannot replace with " + p + ".tmp"));
+  CHECK_FALSE(std::filesystem::exists(p + ".tmp"));
+  CHECK(std::filesystem::is_directory(p));
+}
