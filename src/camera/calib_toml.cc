@@ -1,8 +1,11 @@
 #include "camera/calib_toml.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string_view>
 #include <toml++/toml.h>
 
 #include "core/error.h"
@@ -48,6 +51,13 @@ struct Reader {
 
 Camera ReadCamera(const std::string& path, const std::string& key, const toml::table& t) {
   Reader r{path, key};
+  // The keys Pose2Sim and Anipose (aniposelib) write; anything else is a typo
+  // (e.g. `fishey`) that would otherwise be ignored.
+  static constexpr std::array<std::string_view, 7> kKeys = {"name",     "size",        "matrix", "distortions",
+                                                            "rotation", "translation", "fisheye"};
+  for (const auto& [k, unused] : t)
+    if (std::find(kKeys.begin(), kKeys.end(), k.str()) == kKeys.end())
+      r.Fail(std::string(k.str()), "unknown key (expected name, size, matrix, distortions, rotation, translation, fisheye)");
   Camera c;
   if (t.contains("name") && !t["name"].is_string()) r.Fail("name", "must be a string");
   c.name = t["name"].value_or(key);

@@ -8,6 +8,7 @@
 //   rotation    = [rx, ry, rz]     Rodrigues vector of R in cam_from_world, radians
 //   translation = [tx, ty, tz]     t of cam_from_world, metres
 //   fisheye     = false            (true is rejected)
+// Any other key in a camera table is refused (a misspelt key is not ignored).
 // Pixel convention: OpenCV's, centre of the top-left pixel at (0,0) — what
 // Pose2Sim and Anipose use, so no conversion happens.
 #pragma once

@@ -99,5 +99,9 @@ TEST_CASE("Malformed Calib.toml files are one-line errors naming the field") {
   CHECK_THROWS_WITH(ReadCalibToml(with("[metadata]", "[metadata")), Catch::Contains("c.toml: line 10"));
   CHECK_THROWS_WITH(ReadCalibToml(with("[ 1088.0, 1920.0]", "[ 1e12, 1920.0]")),
                     Catch::Contains("cam_01.size: must be 1 .. 65536 pixels each"));
+  CHECK_THROWS_WITH(ReadCalibToml(with("fisheye = false", "fishey = false")),
+                    Catch::Contains("c.toml: cam_01.fishey: unknown key"));
+  CHECK_THROWS_WITH(ReadCalibToml(with("fisheye = false", "distortion_k3 = 0.5")),
+                    Catch::Contains("c.toml: cam_01.distortion_k3: unknown key"));
   CHECK_THROWS_WITH(ReadCalibToml(dir.File("absent.toml")), dir.File("absent.toml") + ": no such calibration file");
 }
