@@ -5,6 +5,7 @@
 #include <functional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -80,7 +81,8 @@ std::vector<int> PickLowest(const std::vector<const Estimates*>& runs) {
 }
 
 // The rows a refinement starts from: pose.csv's frames, times and poses
-// (clamped into the limits), checked against the model and the session's frames.
+// (run_support::PoseAsWritten), checked against the model, its limits and the
+// session's frames.
 struct SourceRows {
   std::vector<int> frames;
   std::vector<double> times;
@@ -92,15 +94,21 @@ SourceRows ReadSourceRows(const Session& s, const std::string& source, int frame
   io::RequireDofColumns(source, table.dof_names, body::DofNames(s.model));
   if (table.rows.empty()) throw InputError(source, "line 2", "no rows: nothing to refine (track the session first)");
   SourceRows out;
+  const std::vector<body::Limits> limits = body::DofLimits(s.model);
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
     const io::PoseRow& row = table.rows[i];
+    const std::string line = "line " + std::to_string(i + 2);
     if (row.frame < 0 || row.frame >= frame_count)
-      throw InputError(source, "line " + std::to_string(i + 2), "frame " + std::to_string(row.frame) +
-                                                                       " is not among the session's " +
-                                                                       std::to_string(frame_count) + " frames");
+      throw InputError(source, line, "frame " + std::to_string(row.frame) + " is not among the session's " +
+                                         std::to_string(frame_count) + " frames");
+    body::Pose pose = run_support::PoseAsWritten(limits, row.dof);
+    // As track, render and synth refuse them: a pose no search could reach.
+    if (const std::vector<std::string> bad = body::LimitViolations(s.model, pose); !bad.empty())
+      throw InputError(source, line + " (frame " + std::to_string(row.frame) + "): " + bad.front(),
+                       "outside the model's limits (ellitrack model lists them)");
     out.frames.push_back(row.frame);
     out.times.push_back(row.time);
-    out.initial.poses.push_back(body::ClampToLimits(s.model, body::Pose{row.dof}));
+    out.initial.poses.push_back(std::move(pose));
   }
   out.initial.scores.assign(out.frames.size(), 0.0);
   out.initial.sensitivity.assign(out.frames.size(), {});

@@ -10,6 +10,16 @@
 
 namespace ellitrack::track::run_support {
 
+body::Pose PoseAsWritten(const std::vector<body::Limits>& limits, const std::vector<double>& dof) {
+  body::Pose pose{dof};
+  for (std::size_t d = 0; d < pose.dof.size() && d < limits.size(); ++d) {
+    const double tolerance = d < 3 ? 0.51e-5 : 0.51e-3;
+    if (pose.dof[d] < limits[d].min && pose.dof[d] >= limits[d].min - tolerance) pose.dof[d] = limits[d].min;
+    if (pose.dof[d] > limits[d].max && pose.dof[d] <= limits[d].max + tolerance) pose.dof[d] = limits[d].max;
+  }
+  return pose;
+}
+
 double SecondsSince(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }

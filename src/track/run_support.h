@@ -86,6 +86,13 @@ std::vector<io::CsvColumn> SensitivityColumns(const body::BodyModel& model);
 // ParseFrameRange, its errors naming where the text came from (`file`: `key`).
 io::FrameRange Range(const std::string& text, int frame_count, const std::string& file, const std::string& key);
 
+// A pose.csv row's DoF as the tracker had them: a value within half a
+// written digit outside its limits is put on them (pose.csv rounds root_x/y/z
+// to 0.01 mm and angles to 0.001 deg, io/result_csv.h, so a pose tracked at a
+// limit may read just beyond it); values further out are left as they are,
+// for body::LimitViolations to name.
+body::Pose PoseAsWritten(const std::vector<body::Limits>& limits, const std::vector<double>& dof);
+
 // Wall seconds since `since` (steady clock).
 double SecondsSince(std::chrono::steady_clock::time_point since);
 

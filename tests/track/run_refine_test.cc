@@ -170,6 +170,26 @@ TEST_CASE("refine: every frame searched again, kept only when it scores better, 
   CHECK(io::ReadPoseCsv(three + "/refined/pose.csv").rows.size() == 3);
   CHECK(ReadFile(three + "/refined/previous/pose.csv") == earlier);
 
+  // A row outside the model's limits (the knee bent 400 deg) is refused, not
+  // clamped: one line naming the file, the row, the frame and the DoF.
+  {
+    std::string text = ReadFile(three + "/pose.csv");
+    const std::string header = text.substr(0, text.find('\n'));
+    std::size_t column = 0;
+    for (std::size_t at = 0; at < header.find("l_knee_flexion"); ++at) column += header[at] == ',';
+    const std::size_t row = text.find('\n', text.find('\n') + 1) + 1;  // frame 1's line
+    std::size_t begin = row;
+    for (std::size_t c = 0; c < column; ++c) begin = text.find(',', begin) + 1;
+    text.replace(begin, text.find(',', begin) - begin, "400");
+    fs::create_directories(dir.File("bad"));
+    std::ofstream(dir.File("bad/pose.csv")) << text;
+    RefineRunOptions bad = ro;
+    bad.dir = dir.File("bad");
+    CHECK_THROWS_WITH(RunRefine(s, bad), Catch::Matchers::Contains("bad/pose.csv: line 3 (frame 1): l_knee_flexion") &&
+                                             Catch::Matchers::Contains("outside the model's limits"));
+    CHECK_FALSE(fs::exists(dir.File("bad/refined/pose.csv")));
+  }
+
   // No pose.csv to refine: one line naming the file.
   RefineRunOptions none;
   none.dir = dir.File("nothing_here");
