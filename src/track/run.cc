@@ -146,13 +146,17 @@ ResumeState PrepareResume(const Session& s, const std::string& out, const std::f
   std::string lacking = rows_in_pose > rows_in_joints ? joints_path : pose_path;
   // summary.json is written last for each frame: a frame without its record
   // there is tracked again, so the resumed summary is whole.
+  // A missing summary.json holds no frame: everything is tracked again.
   ResumeState state;
-  if (fs::exists(summary_path)) {
-    const io::SummaryJson written = io::SummaryJson::Load(summary_path);
-    const int last = written.frames().empty() ? std::numeric_limits<int>::min() : written.frames().back().frame;
+  {
+    int last = std::numeric_limits<int>::min();
+    if (fs::exists(summary_path)) {
+      const io::SummaryJson written = io::SummaryJson::Load(summary_path);
+      if (!written.frames().empty()) last = written.frames().back().frame;
+    }
     const std::size_t before = common;
     while (common > 0 && pose.table.rows[common - 1].frame > last) --common;
-    if (common < before) lacking = summary_path;
+    if (common < before) lacking = summary_path + (fs::exists(summary_path) ? "" : " (missing)");
   }
   // Frames ascend in every file (checked), so this keeps exactly the common run.
   const int keep = common > 0 ? pose.table.rows[common - 1].frame : std::numeric_limits<int>::min();
@@ -396,19 +400,8 @@ int RunRender(const Session& s, const std::string& pose_csv, const std::string& 
   const io::PoseTable table = io::ReadPoseCsv(pose_csv);
   io::RequireDofColumns(pose_csv, table.dof_names, body::DofNames(s.model));
   const io::FrameRange range = Range(frames.empty() ? ":" : frames, in.frame_count(), "--frames", "");
-  // A row's pose, a DoF within half a written digit outside its limits put
-  // on them: pose.csv rounds (root_x/y/z to 0.01 mm, angles to 0.001 deg,
-  // io/result_csv.h), so a pose tracked at a limit may read just beyond it.
   const std::vector<body::Limits> limits = body::DofLimits(s.model);
-  auto as_tracked = [&](const io::PoseRow& row) {
-    body::Pose pose{row.dof};
-    for (std::size_t d = 0; d < pose.dof.size() && d < limits.size(); ++d) {
-      const double tolerance = d < 3 ? 0.51e-5 : 0.51e-3;
-      if (pose.dof[d] < limits[d].min && pose.dof[d] >= limits[d].min - tolerance) pose.dof[d] = limits[d].min;
-      if (pose.dof[d] > limits[d].max && pose.dof[d] <= limits[d].max + tolerance) pose.dof[d] = limits[d].max;
-    }
-    return pose;
-  };
+  auto as_tracked = [&](const io::PoseRow& row) { return PoseAsWritten(limits, row.dof); };
   // Every row must have its images (unless --frames picks some), and some row must be drawn.
   int wanted = 0;
   for (const io::PoseRow& row : table.rows) {

@@ -151,6 +151,16 @@ TEST_CASE("a synthetic sequence is tracked, written frame by frame, and resumed 
     CHECK(ReadAll(part + "/pose.csv") == ReadAll(full + "/pose.csv"));
     CHECK(nlohmann::json::parse(ReadAll(part + "/summary.json"))["frames"].size() == 2);
   }
+  SECTION("a missing summary.json holds no frame: everything is tracked again") {
+    const std::string part = dir.File("part");
+    CopyResults(full, part, {"pose.csv", "joints.csv", "sensitivity.csv"});
+    std::vector<std::string> warnings;
+    CHECK(Run(s, part, "0:2", true, &warnings).first_frame == 0);
+    REQUIRE(warnings.size() == 1);
+    CHECK_THAT(warnings[0], Catch::Matchers::Contains("summary.json (missing) lacks them"));
+    CHECK(ReadAll(part + "/pose.csv") == ReadAll(full + "/pose.csv"));
+    CHECK(nlohmann::json::parse(ReadAll(part + "/summary.json"))["frames"].size() == 2);
+  }
   SECTION("a malformed file to resume is refused before any file is cut") {
     const std::string part = dir.File("part");
     CopyResults(full, part, {"pose.csv", "joints.csv", "sensitivity.csv"});
