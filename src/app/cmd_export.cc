@@ -55,7 +55,8 @@ void AddExportCommand(CLI::App& app) {
                   "(X = world x, Y = world z, Z = -world y)")
       ->check(CLI::IsMember({"z", "y"}));
   cmd->add_option("--rate", args->rate,
-                  "Frames per second written to the .trc (default: from the frame numbers and times)")
+                  "Frames per second written to the .trc, its Time column then the first row's time + "
+                  "(frame - first frame) / FPS (default: the rate of the frame numbers and times, which are kept)")
       ->check(FiniteRange(1e-6, 1e6));
   cmd->callback([args] {
     const std::string ext = fs::path(args->output).extension().string();
@@ -67,11 +68,14 @@ void AddExportCommand(CLI::App& app) {
     if (ext == ".trc") {
       if (kind != eval::TableKind::kJoints)
         throw InputError(args->input, "line 1", "a .trc is written from a joints.csv (frame,time,<joint>_x,...)");
-      const io::JointsTable joints = io::ReadJointsCsv(args->input);
+      io::JointsTable joints = io::ReadJointsCsv(args->input);
       if (joints.rows.empty()) throw InputError(args->input, "line 2", "no rows to export");
       const auto [frames, times] = FramesAndTimes(joints.rows);
       if (args->rate > 0) io::RequireIncreasingTimes(args->input, times);  // RowRate checks them otherwise
       const double rate = args->rate > 0 ? args->rate : io::RowRate(args->input, frames, times);
+      // A rate given: the Time column follows it (from the first row's time), so it cannot contradict DataRate.
+      if (args->rate > 0)
+        for (io::JointsRow& row : joints.rows) row.time = times.front() + (row.frame - frames.front()) / rate;
       io::WriteFileAtomically(args->output,
                               io::TrcText(joints, rate, args->up == "y" ? io::TrcAxes::kYUp : io::TrcAxes::kWorld, name));
       std::cout << "export: " << joints.rows.size() << " frames of " << joints.joint_names.size()

@@ -54,6 +54,13 @@ TEST_CASE("export: joints.csv as .trc, pose.csv as .mot") {
   r = Run(dir, "export " + dir.File("one.csv") + " " + dir.File("one.trc") + " --rate 25");  // one row: the rate given
   CHECK(r.code == 0);
   CHECK_THAT(Slurp(dir.File("one.trc")), Contains("\n25.000000\t25.000000\t1\t1\tm\t"));
+  // A rate given: the Time column follows it (the rows are 50 fps; written at 100).
+  r = Run(dir, "export " + dir.File("joints.csv") + " " + dir.File("fast.trc") + " --rate 100");
+  REQUIRE(r.code == 0);
+  const std::string fast = Slurp(dir.File("fast.trc"));
+  CHECK_THAT(fast, Contains("\n100.000000\t100.000000\t3\t2\tm\t100.000000\t1\t3\n"));
+  CHECK_THAT(fast, Contains("\n3\t0.020000\t"));
+  CHECK_THAT(fast, !Contains("\t0.040000\t"));
 }
 
 TEST_CASE("export: bad input is one line naming the file, and an existing output stays") {
