@@ -184,9 +184,17 @@ ImageSequenceSource ImageSequenceSource::FromPattern(const std::string& pattern,
                                FormatPattern(pattern, later) + "' exists (a gap in the sequence)");
   }
   if (!fs::is_regular_file(files.empty() ? FormatPattern(pattern, first_index) : files.front(), ec)) {
+    // A recording trimmed at its start (files from 0100 on): say which number to give.
+    std::string hint;
+    for (int later = first_index + 1; later <= first_index + kFirstIndexLookAhead; ++later)
+      if (fs::is_regular_file(FormatPattern(pattern, later), ec)) {
+        hint = "; the first file is '" + FormatPattern(pattern, later) + "': set the camera's first_index = " +
+               std::to_string(later) + " (frame 0 is the file numbered first_index)";
+        break;
+      }
     throw InputError(pattern, "frame 0",
                      "missing first image '" + FormatPattern(pattern, first_index) + "' (first index " +
-                         std::to_string(first_index) + ")");
+                         std::to_string(first_index) + ")" + hint);
   }
   return ImageSequenceSource(pattern, std::move(files));
 }

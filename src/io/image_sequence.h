@@ -26,8 +26,11 @@ class ImageSequenceSource : public FrameSource {
   // existing files from first_index on; a file among the kGapLookAhead
   // numbers after the first missing one is a gap (a lost frame would
   // desynchronise the cameras): InputError naming the missing file. Throws
-  // InputError naming the pattern for a malformed pattern or a missing first file.
+  // InputError naming the pattern for a malformed pattern or a missing first
+  // file (naming the first existing file among the kFirstIndexLookAhead
+  // numbers after first_index, if any, and the first_index it needs).
   static constexpr int kGapLookAhead = 100;
+  static constexpr int kFirstIndexLookAhead = 100000;
   static ImageSequenceSource FromPattern(const std::string& pattern, int first_index,
                                          std::optional<int> frame_count = std::nullopt);
 

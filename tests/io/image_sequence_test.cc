@@ -77,7 +77,9 @@ TEST_CASE("a pattern with a first index counts consecutive files") {
   CHECK(FrameOf(source.Read(0)) == 5);
   CHECK(FrameOf(source.Read(3)) == 8);
   CHECK_THROWS_WITH(ImageSequenceSource::FromPattern(dir.File("c%04d.png"), 0),
-                    Catch::Contains("missing first image") && Catch::Contains("c0000.png"));
+                    Catch::Contains("missing first image") && Catch::Contains("c0000.png") &&
+                        Catch::Contains("the first file is '" + dir.File("c0005.png") + "'") &&
+                        Catch::Contains("first_index = 5"));
 }
 
 TEST_CASE("a gap in an uncounted pattern is refused, naming the missing file") {
