@@ -51,6 +51,15 @@ struct Limits {
   bool Contains(double v) const { return v >= min && v <= max; }
 };
 
+// The root's limits unless a model file narrows them: the pelvis anywhere
+// within 10 km of the world origin along each axis (a calibration's origin
+// need not be near the subject), somersault and twist up to ten turns either
+// way (angles are never wrapped: a double somersault is tracked on to 720
+// deg and beyond, compare takes errors modulo 360), tilt +-90 (the sequence's
+// middle angle).
+inline constexpr std::array<Limits, kRootDofCount> kDefaultRootLimits = {
+    Limits{-1e4, 1e4}, Limits{-1e4, 1e4}, Limits{-1e4, 1e4}, Limits{-3600, 3600}, Limits{-90, 90}, Limits{-3600, 3600}};
+
 // A signed coordinate axis of a joint frame: +x, -x, +y, -y, +z or -z.
 struct SignedAxis {
   int index = 0;  // 0 = x, 1 = y, 2 = z
@@ -96,7 +105,8 @@ struct Segment {
 struct BodyModel {
   std::string name;
   std::vector<Segment> segments;  // segments[0] is the root; id = index
-  std::array<Limits, kRootDofCount> root_limits{};  // m, m, m, deg, deg, deg
+  // m, m, m, deg, deg, deg; a model file's [root.limits] replaces them.
+  std::array<Limits, kRootDofCount> root_limits = kDefaultRootLimits;
   // Densities' source etc.; free text carried through the model file.
   std::string notes;
 

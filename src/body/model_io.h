@@ -5,8 +5,10 @@
 //   version = 1
 //   name = "adult"                    # optional
 //   notes = "..."                     # optional free text
-//   [root.limits]                     # root DoF limits [min, max]
-//   x = [-100, 100]  y = [...]  z = [...]  somersault = [...]  tilt = [...]  twist = [...]
+//   [root.limits]                     # optional: root DoF limits [min, max], all six
+//   x = [-1e4, 1e4]  y = [...]  z = [...]  somersault = [...]  tilt = [...]  twist = [...]
+//                                     # default kDefaultRootLimits (model.h): +-10 km,
+//                                     # +-3600 deg (ten turns), tilt +-90 deg
 //
 //   [[segment]]                       # first segment = root (no parent, no joint)
 //   name = "abdomen"

@@ -270,8 +270,7 @@ BodyModel StandardSkeleton() {
   model.notes =
       "Densities: Dempster (1955) as tabled by Yeadon (1990-ii) and the yeadon package (segmental_densities "
       "['Dempster'], kg/m^3).";
-  model.root_limits = {Limits{-100, 100}, Limits{-100, 100}, Limits{-100, 100},
-                       Limits{-360, 360}, Limits{-90, 90},   Limits{-360, 360}};
+  model.root_limits = kDefaultRootLimits;
   for (const SegmentSpec& spec : Specs()) {
     for (int side = 0; side < (spec.sided ? 2 : 1); ++side) {
       const std::string prefix = spec.sided ? (side == 0 ? "l_" : "r_") : "";

@@ -42,19 +42,23 @@ TEST_CASE("prediction: initial pose, then the last result, then linear extrapola
 
 TEST_CASE("prediction is clamped at the limits, never wrapped") {
   const body::BodyModel& model = AdultModel();
-  // l_elbow_flexion limits [0, 150]; root_somersault [-360, 360].
-  const std::vector<body::Pose> h = {With({{"l_elbow_flexion", 140.0}, {"root_somersault", 300.0}}),
-                                     With({{"l_elbow_flexion", 148.0}, {"root_somersault", 350.0}})};
+  // l_elbow_flexion limits [0, 150]; root_somersault [-3600, 3600] (ten turns).
+  const std::vector<body::Pose> h = {With({{"l_elbow_flexion", 140.0}, {"root_somersault", 3540.0}}),
+                                     With({{"l_elbow_flexion", 148.0}, {"root_somersault", 3590.0}})};
   const body::Pose p = PredictPose(model, h, body::ZeroPose(model));
   CHECK(Get(p, "l_elbow_flexion") == 150.0);
-  CHECK(Get(p, "root_somersault") == 360.0);
+  CHECK(Get(p, "root_somersault") == 3600.0);
   CHECK(body::LimitViolations(model, p).empty());
   PredictionOptions rotations;
   rotations.space = PredictionSpace::kRotations;
   const body::Pose r = PredictPose(model, h, body::ZeroPose(model), rotations);
   CHECK(Get(r, "l_elbow_flexion") == Approx(150.0));
-  CHECK(Get(r, "root_somersault") == 360.0);
+  CHECK(Get(r, "root_somersault") == 3600.0);
   CHECK(body::LimitViolations(model, r).empty());
+  // A double somersault goes on past one turn, unwrapped.
+  const std::vector<body::Pose> second_turn = {With({{"root_somersault", 330.0}}), With({{"root_somersault", 370.0}})};
+  CHECK(Get(PredictPose(model, second_turn, body::ZeroPose(model)), "root_somersault") == Approx(410.0));
+  CHECK(Get(PredictPose(model, second_turn, body::ZeroPose(model), rotations), "root_somersault") == Approx(410.0));
   const body::Pose outside = With({{"l_elbow_flexion", -10.0}});
   CHECK(Get(PredictPose(model, {}, outside), "l_elbow_flexion") == 0.0);
 }
