@@ -206,9 +206,10 @@ BodyModel ParseModel(const std::string& toml_text, const std::string& file) {
   model.name = r.String(doc, "", "name", false);
   model.notes = r.String(doc, "", "notes", false);
 
-  if (const toml::table* root = r.Table(doc, "", "root", true)) {
+  // Optional: without it the root keeps kDefaultRootLimits (model.h).
+  if (const toml::table* root = r.Table(doc, "", "root", false)) {
     r.CheckKeys(*root, "root", {"limits"});
-    if (const toml::table* lim = r.Table(*root, "root", "limits", true)) {
+    if (const toml::table* lim = r.Table(*root, "root", "limits", false)) {
       r.CheckKeys(*lim, "root.limits", {"x", "y", "z", "somersault", "tilt", "twist"});
       for (int a = 0; a < kRootDofCount; ++a) {
         model.root_limits[a] = r.Range(*lim, "root.limits", std::string(kRootDofNames[a]).substr(5));

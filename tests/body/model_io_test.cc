@@ -50,6 +50,25 @@ TEST_CASE("The shipped template loads: 18 segments, 33 solids, 57 DoF", "[body][
   RequireStandardTopology(m, "adult.toml");
 }
 
+TEST_CASE("Root limits: the template allows ten turns and 10 km, a file without [root.limits] the defaults",
+          "[body][model_io]") {
+  const BodyModel m = LoadModel(test::TemplatePath());
+  for (int a = 0; a < kRootDofCount; ++a) {
+    CHECK(m.root_limits[a].min == kDefaultRootLimits[a].min);
+    CHECK(m.root_limits[a].max == kDefaultRootLimits[a].max);
+  }
+  CHECK(m.root_limits[3].Contains(720.0));   // a double somersault, unwrapped
+  CHECK(m.root_limits[5].Contains(-1080.0)); // three twists the other way
+  CHECK(m.root_limits[0].Contains(2000.0));  // a calibration origin 2 km away
+  const std::string text = TemplateText();
+  const std::size_t from = text.find("[root.limits]"), to = text.find("[[segment]]");
+  REQUIRE(from < to);
+  const BodyModel bare = ParseModel(text.substr(0, from) + text.substr(to), "bare.toml");
+  for (int a = 0; a < kRootDofCount; ++a) CHECK(bare.root_limits[a].max == kDefaultRootLimits[a].max);
+  const BodyModel narrow = ParseModel(Edit(text, "somersault = [-3600, 3600]", "somersault = [-10, 10]"), "n.toml");
+  CHECK(narrow.root_limits[3].max == 10.0);
+}
+
 TEST_CASE("Format and parse round-trip a model", "[body][model_io]") {
   const BodyModel m = LoadModel(test::TemplatePath());
   const BodyModel back = ParseModel(FormatModel(m), "again.toml");
