@@ -27,9 +27,26 @@ Motion LoadMotion(const std::string& path, const body::BodyModel& model) {
       throw InputError(path, "frame " + std::to_string(row.frame) + ": " + out.front(),
                        "outside the model's limits (ellitrack model lists them)");
   }
-  // Times are written with 6 decimals: round the rate to 0.001 frames/s (1/30 s -> 30, not 30.0003).
-  if (m.times.size() > 1)
-    m.fps = std::round(1000.0 * static_cast<double>(m.times.size() - 1) / (m.times.back() - m.times.front())) / 1000.0;
+  if (m.times.size() < 2) return m;
+  // Rows are frames of one video: evenly spaced. The rate from the first and
+  // last time; a whole rate when every time is within 1 us of it (times are
+  // written with 6 decimals: 1/240 s reads 0.004167, and the rate is 240, not
+  // 240.01), else rounded to 0.001 frames/s (29.97).
+  const double rows = static_cast<double>(m.times.size() - 1);
+  const double measured = rows / (m.times.back() - m.times.front());
+  auto fits = [&](double fps, double tolerance_s) {
+    for (std::size_t i = 0; i < m.times.size(); ++i)
+      if (std::abs(m.times[i] - m.times.front() - static_cast<double>(i) / fps) > tolerance_s) return false;
+    return true;
+  };
+  m.fps = std::round(1000.0 * measured) / 1000.0;
+  if (std::round(measured) >= 1.0 && fits(std::round(measured), 1e-6)) m.fps = std::round(measured);
+  // A time more than 15 % of a frame off the even spacing: not one video's frames.
+  for (std::size_t i = 0; i < m.times.size(); ++i)
+    if (std::abs(m.times[i] - m.times.front() - static_cast<double>(i) / m.fps) > 0.15 / m.fps)
+      throw InputError(path, "frame " + std::to_string(m.frames[i]) + ": time",
+                       "rows must be evenly spaced in time (one video's frames; the rows' rate is " +
+                           std::to_string(m.fps) + " frames/s, times in seconds)");
   return m;
 }
 

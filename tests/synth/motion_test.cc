@@ -43,6 +43,21 @@ TEST_CASE("a motion is a pose CSV with the model's DoF and its rate comes from t
 
   testing::WriteTestMotion(path, 1);
   CHECK(LoadMotion(path, testing::Adult()).fps == 25.0);
+  // 240 fps, three rows: 1/240 s reads 0.004167 with 6 decimals; the rate is still whole.
+  testing::WriteTestMotion(path, 3, 240.0);
+  CHECK(LoadMotion(path, testing::Adult()).fps == 240.0);
+  testing::WriteTestMotion(path, 5, 29.97);  // NTSC: to 0.001
+  CHECK(LoadMotion(path, testing::Adult()).fps == Approx(29.97).margin(1e-9));
+}
+
+TEST_CASE("a motion's rows must be evenly spaced in time") {
+  test_support::TempDir dir;
+  const std::string path = dir.File("m.csv");
+  {
+    io::PoseCsvWriter w(path, body::DofNames(testing::Adult()));
+    for (double t : {0.0, 0.04, 0.1}) w.Write(static_cast<int>(t * 25.0 + 0.5), t, testing::TestPose(0).dof, 0.0);
+  }
+  CHECK_THAT(Error(path), Contains("m.csv: frame 1: time") && Contains("evenly spaced"));
 }
 
 TEST_CASE("motion errors name the file and the column") {
