@@ -316,7 +316,9 @@ RunSummary RunTrack(const Session& s, const RunOptions& options) {
     return summary;
   }
 
-  const body::Pose initial = resume.history.empty() ? InitialPose(s, in.cameras()) : resume.history.back();
+  std::vector<std::string> start_warnings;
+  const body::Pose initial = resume.history.empty() ? InitialPose(s, in.cameras(), &start_warnings) : resume.history.back();
+  Warn(options.warn, start_warnings);
   EngineHolder engine = MakeEngine(options.device);
   engine.engine->SetScene(in.views(), SessionLighting(s, in.cameras()));
   summary.device = engine.engine->name();

@@ -184,7 +184,21 @@ std::string CommaList(const std::vector<std::string>& names) {
   return out;
 }
 
-body::Pose PoseFromDigitised(const Session& s, const camera::CameraSet& cameras) {
+// Digitised points that disagree this much are worth a warning: their views'
+// rays miss each other by more than kMaxDigitisedRmsPx RMS (a careful
+// digitiser is within a few pixels), or the body's fit puts the joint more
+// than kMaxDigitisedFitM from its triangulated position (the model's segment
+// lengths are a few cm off at most for a customised model).
+constexpr double kMaxDigitisedRmsPx = 10.0;
+constexpr double kMaxDigitisedFitM = 0.10;
+
+std::string Fixed(double v, int decimals) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*f", decimals, v);
+  return text;
+}
+
+body::Pose PoseFromDigitised(const Session& s, const camera::CameraSet& cameras, std::vector<std::string>* warnings) {
   const std::vector<std::string> known = body::PointNames(s.model);
   std::map<std::string, std::vector<camera::Observation>> by_name;
   for (std::size_t i = 0; i < s.cameras.size(); ++i) {
@@ -204,18 +218,37 @@ body::Pose PoseFromDigitised(const Session& s, const camera::CameraSet& cameras)
   }
   std::map<std::string, glm::dvec3> points;
   for (const auto& [name, obs] : by_name) {
-    if (obs.size() >= 2) points[name] = camera::Triangulate(cameras, obs);
+    if (obs.size() < 2) continue;
+    points[name] = camera::Triangulate(cameras, obs);
+    const double rms = camera::ReprojectionRms(cameras, obs, points[name]);
+    if (warnings && !(rms <= kMaxDigitisedRmsPx))
+      warnings->push_back(s.file + ": camera.digitised: " + name + ": its " + std::to_string(obs.size()) +
+                          " views' rays miss each other by " + Fixed(rms, 1) +
+                          " px RMS (mislabelled, left and right swapped, or from another frame?)");
   }
   if (points.size() < 3)
     throw InputError(s.file, "camera.digitised",
                      "only " + std::to_string(points.size()) + " joint centres are seen in >= 2 views (need >= 3)");
-  return body::SolveIk(s.model, body::MakeTargets(s.model, points), body::ZeroPose(s.model)).pose;
+  const body::IkResult fit = body::SolveIk(s.model, body::MakeTargets(s.model, points), body::ZeroPose(s.model));
+  if (warnings && !(fit.max_error <= kMaxDigitisedFitM)) {
+    const std::vector<std::string> names = body::PointNames(s.model);
+    std::size_t worst = 0;  // the largest error among the points with a target (NaN: none)
+    for (std::size_t i = 0; i < fit.point_error.size(); ++i)
+      if (!std::isnan(fit.point_error[i]) && !(fit.point_error[i] <= fit.point_error[worst])) worst = i;
+    warnings->push_back(s.file + ": camera.digitised: " + names[worst] + ": the body's fit is " +
+                        Fixed(fit.point_error[worst], 3) + " m from its triangulated position (" +
+                        Fixed(fit.rms_error, 3) + " m RMS over " + std::to_string(fit.targets) +
+                        " points): a mislabelled point, or a model not customised to the subject; the track starts "
+                        "from this fit");
+  }
+  return fit.pose;
 }
 
 }  // namespace
 
-body::Pose InitialPose(const Session& session, const camera::CameraSet& cameras) {
-  const body::Pose pose = session.initial.pose_csv.empty() ? PoseFromDigitised(session, cameras) : PoseFromCsv(session);
+body::Pose InitialPose(const Session& session, const camera::CameraSet& cameras, std::vector<std::string>* warnings) {
+  const body::Pose pose =
+      session.initial.pose_csv.empty() ? PoseFromDigitised(session, cameras, warnings) : PoseFromCsv(session);
   const std::vector<std::string> bad = body::LimitViolations(session.model, pose);
   if (!bad.empty()) {
     throw InputError(session.file, "initial", "initial pose outside the limits: " + CommaList(bad));

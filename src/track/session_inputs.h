@@ -68,6 +68,10 @@ engine::Lighting SessionLighting(const Session& session, const camera::CameraSet
 // naming the session key (or the digitised file) when it cannot be made,
 // lies outside the limits, or is in no camera's image (no joint centre or
 // tip within half an image of any image: a calibration in other units).
-body::Pose InitialPose(const Session& session, const camera::CameraSet& cameras);
+// From digitised points, `warnings` (when given) gets one line per point
+// whose views disagree by more than 10 px RMS, and one when the body's fit
+// leaves a point more than 0.10 m from its triangulated position.
+body::Pose InitialPose(const Session& session, const camera::CameraSet& cameras,
+                       std::vector<std::string>* warnings = nullptr);
 
 }  // namespace ellitrack::track

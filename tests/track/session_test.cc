@@ -1,7 +1,9 @@
 #include "track/session.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -440,11 +442,42 @@ TEST_CASE("the initial pose: limits, rows, and digitised joint centres fitted by
       s.cameras[v].digitised = dir.File(std::string("d").append(std::to_string(v)).append(".csv"));
       camera::WriteImagePoints(s.cameras[v].digitised, image);
     }
-    const body::Pose pose = InitialPose(s, cams);
+    std::vector<std::string> warnings;
+    const body::Pose pose = InitialPose(s, cams, &warnings);
+    CHECK(warnings.empty());
     const std::vector<glm::dvec3> fitted = body::JointCentres(model, pose);
     double worst = 0;
     for (std::size_t i = 0; i < points.size(); ++i) worst = std::max(worst, glm::length(fitted[i] - points[i]));
     CHECK(worst < 1e-3);  // metres
+  }
+  SECTION("digitised points that disagree: a warning per point, and one for a fit far off") {
+    const body::Pose truth = testing::TruePose(model, 0);
+    std::vector<glm::dvec3> points = body::JointCentres(model, truth);
+    const std::vector<std::string> names = body::PointNames(model);
+    auto at = [&](const std::string& n) {
+      return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin());
+    };
+    points[at("l_hand_tip")] += glm::dvec3(0.0, 0.0, 0.6);  // seen alike in every view, 0.6 m from the hand
+    s.initial.pose_csv.clear();
+    for (std::size_t v = 0; v < 3; ++v) {
+      std::vector<camera::ImagePoint> image;
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        // Camera 1 has the labels of the left knee and the top of the head swapped.
+        const std::size_t from =
+            v != 1 ? i : names[i] == "l_knee" ? at("head_tip") : names[i] == "head_tip" ? at("l_knee") : i;
+        if (const auto uv = camera::Project(cams[v], points[from])) image.push_back({names[i], {uv->x, uv->y}});
+      }
+      s.cameras[v].digitised = dir.File(std::string("d").append(std::to_string(v)).append(".csv"));
+      camera::WriteImagePoints(s.cameras[v].digitised, image);
+    }
+    std::vector<std::string> warnings;
+    InitialPose(s, cams, &warnings);
+    for (const std::string& w : warnings) UNSCOPED_INFO(w);
+    REQUIRE(warnings.size() == 3);
+    CHECK_THAT(warnings[0], Contains("session.toml: camera.digitised: head_tip: its 3 views' rays miss each other by"));
+    CHECK_THAT(warnings[1], Contains("camera.digitised: l_knee: its 3 views'"));
+    CHECK_THAT(warnings[2], Contains("camera.digitised: ") && Contains(": the body's fit is 0.") &&
+                                Contains("m from its triangulated position"));
   }
 }
 
