@@ -54,10 +54,17 @@ FrameMatch MatchFrames(const std::vector<Row>& tracked, const std::vector<Row>& 
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return m.frames[a] < m.frames[b]; });
   FrameMatch sorted{{}, {}, m.tracked_only, static_cast<int>(reference.size() - m.rows.size())};
   for (std::size_t i : order) sorted.rows.push_back(m.rows[i]), sorted.frames.push_back(m.frames[i]);
-  if (sorted.rows.empty())
+  if (sorted.rows.empty()) {
+    // Frames are matched by number: say which numbers each file has.
+    auto span = [](const std::vector<Row>& rows) {
+      return rows.empty() ? std::string("none")
+                          : "frames " + std::to_string(rows.front().frame) + ".." + std::to_string(rows.back().frame);
+    };
     throw InputError(tracked_file, "",
-                     "no frame in common with '" + reference_file + "' (" + std::to_string(tracked.size()) +
-                         " and " + std::to_string(reference.size()) + " rows)");
+                     "no frame in common with '" + reference_file + "' (" + std::to_string(tracked.size()) + " rows, " +
+                         span(tracked) + ", and " + std::to_string(reference.size()) + " rows, " + span(reference) +
+                         "; rows are matched by their frame number)");
+  }
   return sorted;
 }
 

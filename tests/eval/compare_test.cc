@@ -117,7 +117,8 @@ TEST_CASE("ComparePoses matches rows by frame number and selects variables") {
 TEST_CASE("ComparePoses errors: no common frame, no common column, NaN") {
   const io::PoseTable ref = Table({"root_x"}, {{0, {0.0}}, {1, {0.1}}});
   CHECK_THROWS_WITH(ComparePoses(Table({"root_x"}, {{7, {0.0}}}), ref, {}, "t.csv", "r.csv"),
-                    Contains("t.csv") && Contains("no frame in common with 'r.csv'"));
+                    Contains("t.csv") && Contains("no frame in common with 'r.csv'") &&
+                        Contains("(1 rows, frames 7..7, and 2 rows, frames 0..1; rows are matched by their frame number)"));
   CHECK_THROWS_WITH(ComparePoses(Table({"root_y"}, {{0, {0.0}}}), ref, {}, "t.csv", "r.csv"),
                     Contains("t.csv") && Contains("no variable in common with 'r.csv'"));
   const double nan = std::numeric_limits<double>::quiet_NaN();
