@@ -90,7 +90,22 @@ body::Pose PredictPose(const body::BodyModel& model, std::span<const body::Pose>
       StoreRotation(slot, r_last * change, {last.dof[f], last.dof[f + 1], last.dof[f + 2]}, out);
     }
   }
+  for (int d : options.hold) {
+    if (d < 0 || static_cast<std::size_t>(d) >= n) throw InvalidArgument("PredictPose: held DoF index out of range");
+    out.dof[static_cast<std::size_t>(d)] = last.dof[static_cast<std::size_t>(d)];
+  }
   return body::ClampToLimits(model, out);
+}
+
+std::vector<int> LimbTurnDofs(const body::BodyModel& model) {
+  std::vector<int> out;
+  for (const char* side : {"l_", "r_"})
+    for (const char* seg : {"upper_arm", "forearm", "thigh", "shank"}) {
+      const int s = model.FindSegment(std::string(side) + seg);
+      if (s <= 0) return {};
+      out.push_back(body::JointDofIndex(s) + 2);  // the joint's third angle: rotation
+    }
+  return out;
 }
 
 body::Pose MidwayPose(const body::BodyModel& model, const body::Pose& a, const body::Pose& b, PredictionSpace space) {

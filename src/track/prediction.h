@@ -18,6 +18,7 @@
 #pragma once
 
 #include <span>
+#include <vector>
 
 #include "body/model.h"
 
@@ -36,7 +37,21 @@ struct PredictionOptions {
   // the relative rotation), which for one moving angle is the same.
   double max_change_m = 0.0;    // root_x/y/z, metres
   double max_change_deg = 0.0;  // angles, degrees
+  // DoF (model indices) whose start is the last result, not an
+  // extrapolation (in either space; the session's default: LimbTurnDofs).
+  // The limbs' rotations about their own axes are what the images see least
+  // (docs/track.md, "Which angles to trust": 0.5-7 score units per degree
+  // against 80-3 300 for the others), so their change between two results is
+  // mostly the search's wander, and extrapolating it carries twice that wander
+  // into the next frame's start (a foot turned 70 deg about the leg).
+  std::vector<int> hold;
 };
+
+// The limbs' rotations about their own long axes in the standard model's
+// layout: the shoulder, elbow, hip and knee rotation (the upper arms',
+// forearms', thighs' and shanks' joints' third angle), left then right; empty
+// when the model lacks one of those segments.
+std::vector<int> LimbTurnDofs(const body::BodyModel& model);
 
 // `history`: results of the frames before this one, oldest first (only the
 // last two are used; empty for the first frame). Poses in metres / degrees.

@@ -34,10 +34,13 @@ std::vector<body::Pose> RefineStarts(const body::BodyModel& model, const std::ve
 }
 
 std::vector<std::optional<body::Pose>> EndStarts(const body::BodyModel& model, const std::vector<int>& frames,
-                                                 const std::vector<body::Pose>& poses, PredictionSpace space) {
+                                                 const std::vector<body::Pose>& poses,
+                                                 const PredictionOptions& prediction) {
   CheckRows(frames, poses);
   std::vector<std::optional<body::Pose>> out(poses.size());
-  const PredictionOptions options{space};
+  PredictionOptions options;
+  options.space = prediction.space;
+  options.hold = prediction.hold;
   for (const auto& [begin, end] : ConsecutiveRuns(frames)) {
     if (end - begin < 3) continue;
     const std::vector<body::Pose> towards_first = {poses[begin + 2], poses[begin + 1]};

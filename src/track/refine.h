@@ -102,11 +102,12 @@ struct RefineOptions {
 std::vector<std::pair<std::size_t, std::size_t>> ConsecutiveRuns(const std::vector<int>& frames);
 
 // The extrapolated start of each row that is the first or the last of a run
-// of >= 3 consecutive frames (PredictPose from its two inner neighbours, in
-// `space`); nullopt for the other rows. RefineOptions::extrapolate_ends.
+// of >= 3 consecutive frames (PredictPose from its two inner neighbours, with
+// `prediction`: its space and held DoF; no caps); nullopt for the other rows.
+// RefineOptions::extrapolate_ends.
 std::vector<std::optional<body::Pose>> EndStarts(const body::BodyModel& model, const std::vector<int>& frames,
                                                  const std::vector<body::Pose>& poses,
-                                                 PredictionSpace space = PredictionSpace::kAngles);
+                                                 const PredictionOptions& prediction = {});
 
 // The cubic start of each row with two neighbours on each side in its run
 // of consecutive frames: the cubic through frames k-2, k-1, k+1 and k+2 at

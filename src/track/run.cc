@@ -78,7 +78,9 @@ nlohmann::json Settings(const Session& s, const SessionInputs& in, const io::Fra
           {"fields", FieldsName(s)},
           {"score", ScoreJson(s.score)},
           {"prediction",
-           {{"max_change_m", s.prediction.max_change_m}, {"max_change_deg", s.prediction.max_change_deg}}},
+           {{"max_change_m", s.prediction.max_change_m},
+            {"max_change_deg", s.prediction.max_change_deg},
+            {"hold", DofNamesJson(s.model, s.prediction.hold)}}},
           {"lighting", LightingJson(SessionLighting(s, in.cameras()))},
           {"schedule", s.schedule_text}};
 }

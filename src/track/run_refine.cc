@@ -135,6 +135,7 @@ nlohmann::json JournalHeader(const Session& s, const SessionInputs& in, const st
           {"passes", passes},
           {"smoothness", variants},
           {"prediction_space", s.prediction.space == PredictionSpace::kRotations ? "rotations" : "angles"},
+          {"prediction_hold", run_support::DofNamesJson(s.model, s.prediction.hold)},
           {"skip_unchanged", skip_unchanged}};
 }
 
@@ -145,7 +146,7 @@ nlohmann::json JournalHeader(const Session& s, const SessionInputs& in, const st
 std::vector<std::optional<body::Pose>> SecondStarts(const Session& s, const std::vector<int>& frames,
                                                     const std::vector<body::Pose>& poses) {
   std::vector<std::optional<body::Pose>> out(poses.size());
-  if (s.refine.extrapolate_ends) out = EndStarts(s.model, frames, poses, s.prediction.space);
+  if (s.refine.extrapolate_ends) out = EndStarts(s.model, frames, poses, s.prediction);
   if (s.refine.cubic_starts) {
     std::vector<std::optional<body::Pose>> cubic = CubicStarts(s.model, frames, poses);
     for (std::size_t i = 0; i < out.size(); ++i)

@@ -20,6 +20,13 @@ body::Pose PoseAsWritten(const std::vector<body::Limits>& limits, const std::vec
   return pose;
 }
 
+nlohmann::json DofNamesJson(const body::BodyModel& model, const std::vector<int>& dofs) {
+  const std::vector<std::string> names = body::DofNames(model);
+  nlohmann::json out = nlohmann::json::array();
+  for (int d : dofs) out.push_back(names.at(static_cast<std::size_t>(d)));
+  return out;
+}
+
 double SecondsSince(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }

@@ -93,6 +93,9 @@ io::FrameRange Range(const std::string& text, int frame_count, const std::string
 // for body::LimitViolations to name.
 body::Pose PoseAsWritten(const std::vector<body::Limits>& limits, const std::vector<double>& dof);
 
+// The names of DoF `dofs` (model indices) as a JSON array.
+nlohmann::json DofNamesJson(const body::BodyModel& model, const std::vector<int>& dofs);
+
 // Wall seconds since `since` (steady clock).
 double SecondsSince(std::chrono::steady_clock::time_point since);
 

@@ -88,7 +88,7 @@ void ParseScore(const Fields& f, Session& s) {
 }
 
 void ParsePrediction(const Fields& f, Session& s) {
-  f.CheckKeys({"space", "max_change_m", "max_change_deg"});
+  f.CheckKeys({"space", "max_change_m", "max_change_deg", "hold"});
   if (const auto space = f.String("space")) {
     if (*space == "rotations")
       s.prediction.space = PredictionSpace::kRotations;
@@ -99,6 +99,16 @@ void ParsePrediction(const Fields& f, Session& s) {
   }
   s.prediction.max_change_m = f.NonNegative("max_change_m", s.prediction.max_change_m);
   s.prediction.max_change_deg = f.NonNegative("max_change_deg", s.prediction.max_change_deg);
+  // DoF or joint names held at the last result (the model is loaded by now).
+  s.prediction.hold = LimbTurnDofs(s.model);
+  if (const auto hold = f.Strings("hold")) {
+    s.prediction.hold.clear();
+    for (std::size_t i = 0; i < hold->size(); ++i) {
+      const std::vector<int> d = ResolveDofs(s.model, (*hold)[i]);
+      if (d.empty()) f.Fail("hold[" + std::to_string(i) + "]", "unknown DoF or joint '" + (*hold)[i] + "'");
+      s.prediction.hold.insert(s.prediction.hold.end(), d.begin(), d.end());
+    }
+  }
 }
 
 // [refine.split] (docs/session.md) over `fallback`: each key given replaces its value.
@@ -259,9 +269,9 @@ Session ParseSession(const std::string& toml_text, const std::string& path, cons
   ParseInitial(Fields(top.SubTable("initial", empty), path, "initial"), s);
   s.default_lights = !ParseLighting(Fields(top.SubTable("lighting", empty), path, "lighting"), s.lighting);
   ParseScore(Fields(top.SubTable("score", empty), path, "score"), s);
-  ParsePrediction(Fields(top.SubTable("prediction", empty), path, "prediction"), s);
   ParseOutput(Fields(top.SubTable("output", empty), path, "output"), s);
   LoadBodyModel(top, default_model, s);
+  ParsePrediction(Fields(top.SubTable("prediction", empty), path, "prediction"), s);
   s.schedule = ParseSchedule(top.SubTable("track", empty), s.model, path, "track");
   s.schedule_text = FormatSchedule(s.schedule, s.model);
   ParseRefine(Fields(top.SubTable("refine", empty), path, "refine"), s);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "track/prediction.h"
+
 namespace ellitrack::track {
 
 double SplitCost(const LongAxisSplit& split, const body::Pose& pose) {
@@ -113,9 +115,8 @@ LongAxisSplit DefaultSplit(const body::BodyModel& model) {
     return s > 0 ? body::JointDofIndex(s) + which : -1;
   };
   constexpr int kAbduction = 1, kRotation = 2;
-  for (const char* side : sides)
-    for (const char* seg : {"upper_arm", "forearm", "thigh", "shank"})
-      split.turns.push_back(angle(std::string(side) + seg, kRotation));
+  split.turns = LimbTurnDofs(model);
+  if (split.turns.empty()) return {};
   for (const char* side : sides) {
     const std::string s = side;
     split.zero.push_back({angle(s + "forearm", kAbduction), 1.0});  // elbow: a hinge

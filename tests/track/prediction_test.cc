@@ -1,5 +1,6 @@
 #include "track/prediction.h"
 
+#include <string>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -61,6 +62,37 @@ TEST_CASE("prediction is clamped at the limits, never wrapped") {
   CHECK(Get(PredictPose(model, second_turn, body::ZeroPose(model), rotations), "root_somersault") == Approx(410.0));
   const body::Pose outside = With({{"l_elbow_flexion", -10.0}});
   CHECK(Get(PredictPose(model, {}, outside), "l_elbow_flexion") == 0.0);
+}
+
+TEST_CASE("prediction: held DoF start at the last result, the others extrapolated") {
+  const body::BodyModel& model = AdultModel();
+  const std::vector<body::Pose> h = {With({{"l_hip_flexion", 10.0}, {"l_hip_rotation", 10.0}, {"r_knee_rotation", -5.0}}),
+                                     With({{"l_hip_flexion", 20.0}, {"l_hip_rotation", 25.0}, {"r_knee_rotation", 5.0}})};
+  PredictionOptions options;
+  options.hold = LimbTurnDofs(model);
+  for (PredictionSpace space : {PredictionSpace::kAngles, PredictionSpace::kRotations}) {
+    options.space = space;
+    const body::Pose p = PredictPose(model, h, body::ZeroPose(model), options);
+    if (space == PredictionSpace::kAngles) CHECK(Get(p, "l_hip_flexion") == Approx(30.0));
+    CHECK(Get(p, "l_hip_flexion") > 25.0);  // the hip's turn goes on (as a rotation: not exactly 30)
+    CHECK(Get(p, "l_hip_rotation") == 25.0);
+    CHECK(Get(p, "r_knee_rotation") == 5.0);
+  }
+  CHECK(Get(PredictPose(model, h, body::ZeroPose(model)), "l_hip_rotation") == Approx(40.0));  // not held
+  options.hold = {model.DofCount()};
+  CHECK_THROWS_AS(PredictPose(model, h, body::ZeroPose(model), options), InvalidArgument);
+}
+
+TEST_CASE("LimbTurnDofs: the shoulder, elbow, hip and knee rotations, left then right") {
+  const body::BodyModel& model = AdultModel();
+  std::vector<int> want;
+  for (const char* side : {"l_", "r_"})
+    for (const char* joint : {"shoulder", "elbow", "hip", "knee"})
+      want.push_back(body::FindDof(model, std::string(side) + joint + "_rotation"));
+  CHECK(LimbTurnDofs(model) == want);
+  body::BodyModel armless = model;
+  armless.segments.resize(static_cast<std::size_t>(model.FindSegment("l_upper_arm")));
+  CHECK(LimbTurnDofs(armless).empty());
 }
 
 TEST_CASE("prediction: optional cap on the change from the last result") {

@@ -60,6 +60,8 @@ TEST_CASE("a minimal session gets every default, paths relative to the session f
   CHECK(s.prediction.space == PredictionSpace::kAngles);
   CHECK(s.prediction.max_change_m == 0.0);
   CHECK(s.prediction.max_change_deg == 0.0);
+  CHECK(s.prediction.hold == LimbTurnDofs(s.model));  // the limbs' long-axis turns
+  CHECK(s.prediction.hold.size() == 8);
   CHECK(s.output.folder == "/data/s/ellitrack_out");
   CHECK(s.output.images.empty());
   CHECK(s.output.montage);
@@ -105,7 +107,7 @@ TEST_CASE("every section of a full session is read") {
       "[lighting]\nambient = 0.3\n[[lighting.light]]\nposition = [1, 2, 3]\ndirection = [0, 0, -2]\n"
       "cone_half_angle = 40\npenumbra = 5\nintensity = 0.8\n"
       "[score]\nrgb = 2\nnorm = 0.5\nuncovered_cost = 0.1\n"
-      "[prediction]\nspace = \"rotations\"\nmax_change_m = 0.05\nmax_change_deg = 8\n"
+      "[prediction]\nspace = \"rotations\"\nmax_change_m = 0.05\nmax_change_deg = 8\nhold = [\"l_hip\", \"neck_rotation\"]\n"
       "[track]\nmax_evaluations = 99\n"
       "[output]\nfolder = \"/tmp/o\"\nimages = \"0:3\"\nmontage = false\nmontage_scale = 0.25\nsensitivity = false\n");
   CHECK(s.calibration_format == camera::CalibFormat::kQualisys);
@@ -130,6 +132,8 @@ TEST_CASE("every section of a full session is read") {
   CHECK(s.prediction.space == PredictionSpace::kRotations);
   CHECK(s.prediction.max_change_m == 0.05);
   CHECK(s.prediction.max_change_deg == 8);
+  const int l_hip = body::FindDof(s.model, "l_hip_flexion");
+  CHECK(s.prediction.hold == std::vector<int>{l_hip, l_hip + 1, l_hip + 2, body::FindDof(s.model, "neck_rotation")});
   CHECK(s.output.folder == "/tmp/o");
   CHECK(s.output.images == "0:3");
   CHECK_FALSE(s.output.montage);
@@ -236,6 +240,8 @@ TEST_CASE("session errors are one line naming the file and the key") {
   CHECK_THAT(ParseError(kMinimal + "[output]\nmontage_scale = 2\n"), Contains("output.montage_scale"));
   CHECK_THAT(ParseError(kMinimal + "[prediction]\nmax_change_deg = -1\n"),
              Contains("session.toml: prediction.max_change_deg: must be >= 0"));
+  CHECK_THAT(ParseError(kMinimal + "[prediction]\nhold = [\"l_hip_rotation\", \"l_hip_rotaton\"]\n"),
+             Contains("session.toml: prediction.hold[1]: unknown DoF or joint 'l_hip_rotaton'"));
   CHECK_THAT(ParseError(kMinimal + "[prediction]\nspace = \"euler\"\n"),
              Contains("session.toml: prediction.space: must be \"rotations\" or \"angles\""));
   CHECK_THAT(ParseError("calibration = \"c\"\n[[camera]\n"), Contains("session.toml: line 2"));
