@@ -41,6 +41,11 @@ Motion LoadMotion(const std::string& path, const body::BodyModel& model) {
   };
   m.fps = std::round(1000.0 * measured) / 1000.0;
   if (std::round(measured) >= 1.0 && fits(std::round(measured), 1e-6)) m.fps = std::round(measured);
+  // Below one frame per second is no video's rate: times in milliseconds?
+  if (!(m.fps >= 1.0))
+    throw InputError(path, "frame " + std::to_string(m.frames[1]) + ": time",
+                     "the rows' rate would be " + std::to_string(m.fps) +
+                         " frames/s: times are seconds (milliseconds given?)");
   // A time more than 15 % of a frame off the even spacing: not one video's frames.
   for (std::size_t i = 0; i < m.times.size(); ++i)
     if (std::abs(m.times[i] - m.times.front() - static_cast<double>(i) / m.fps) > 0.15 / m.fps)

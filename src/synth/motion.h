@@ -17,7 +17,8 @@ struct Motion {
   std::vector<body::Pose> poses;    // metres / degrees, the model's DoF order
   double fps = 25.0;                // rows per second: (rows - 1) / (last time - first time), to 0.001 (whole when
                                     // every time fits it within 1 us); 25 for one row. Rows off the even spacing by
-                                    // more than 15 % of a frame are refused (LoadMotion).
+                                    // more than 15 % of a frame, or a rate below 1 frame/s (milliseconds for
+                                    // seconds), are refused (LoadMotion).
 };
 
 // Throws InputError naming the file (and the column, e.g. "line 1: column

@@ -58,6 +58,11 @@ TEST_CASE("a motion's rows must be evenly spaced in time") {
     for (double t : {0.0, 0.04, 0.1}) w.Write(static_cast<int>(t * 25.0 + 0.5), t, testing::TestPose(0).dof, 0.0);
   }
   CHECK_THAT(Error(path), Contains("m.csv: frame 1: time") && Contains("evenly spaced"));
+  {  // Milliseconds for seconds: 0.025 frames/s.
+    io::PoseCsvWriter w(path, body::DofNames(testing::Adult()));
+    for (int f = 0; f < 3; ++f) w.Write(f, 40.0 * f, testing::TestPose(0).dof, 0.0);
+  }
+  CHECK_THAT(Error(path), Contains("m.csv: frame 1: time") && Contains("times are seconds (milliseconds given?)"));
 }
 
 TEST_CASE("motion errors name the file and the column") {
