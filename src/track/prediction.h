@@ -38,12 +38,13 @@ struct PredictionOptions {
   double max_change_m = 0.0;    // root_x/y/z, metres
   double max_change_deg = 0.0;  // angles, degrees
   // DoF (model indices) whose start is the last result, not an
-  // extrapolation (in either space; the session's default: LimbTurnDofs).
-  // The limbs' rotations about their own axes are what the images see least
-  // (docs/track.md, "Which angles to trust": 0.5-7 score units per degree
-  // against 80-3 300 for the others), so their change between two results is
-  // mostly the search's wander, and extrapolating it carries twice that wander
-  // into the next frame's start (a foot turned 70 deg about the leg).
+  // extrapolation (in either space; session key prediction.hold, default
+  // none). For DoF the images hardly see (the legs' rotations about their own
+  // axes: README "Which angles to trust", 0.5-7 score units per degree) the
+  // change between two results is mostly the search's wander, which an
+  // extrapolation carries on doubled (a foot turned 70 deg about the leg).
+  // Measured in docs/track.md, session 21: fewer limbs lost in forward passes,
+  // but the refined demo's Table 1 no better; not the default.
   std::vector<int> hold;
 };
 

@@ -99,8 +99,7 @@ void ParsePrediction(const Fields& f, Session& s) {
   }
   s.prediction.max_change_m = f.NonNegative("max_change_m", s.prediction.max_change_m);
   s.prediction.max_change_deg = f.NonNegative("max_change_deg", s.prediction.max_change_deg);
-  // DoF or joint names held at the last result (the model is loaded by now).
-  s.prediction.hold = LimbTurnDofs(s.model);
+  // DoF or joint names held at the last result (the model is loaded by now); default none.
   if (const auto hold = f.Strings("hold")) {
     s.prediction.hold.clear();
     for (std::size_t i = 0; i < hold->size(); ++i) {

@@ -37,8 +37,8 @@
 //   [prediction]                      # start of each frame (track/prediction.h)
 //   max_change_m = 0.0                # cap on the extrapolated change per frame, metres; 0 = none
 //   max_change_deg = 0.0              # same for angles, degrees
-//   hold = ["l_shoulder_rotation", ...] # DoF / joints started at the last result, not
-//                                     # extrapolated; default LimbTurnDofs (the limbs' long-axis turns)
+//   hold = ["l_hip_rotation", ...]    # DoF / joints started at the last result, not
+//                                     # extrapolated; default none (docs/track.md, session 21)
 //   [track]                           # the stage schedule (track/schedule.h)
 //   [output]
 //   folder = "out"                    # default "ellitrack_out"

@@ -60,8 +60,7 @@ TEST_CASE("a minimal session gets every default, paths relative to the session f
   CHECK(s.prediction.space == PredictionSpace::kAngles);
   CHECK(s.prediction.max_change_m == 0.0);
   CHECK(s.prediction.max_change_deg == 0.0);
-  CHECK(s.prediction.hold == LimbTurnDofs(s.model));  // the limbs' long-axis turns
-  CHECK(s.prediction.hold.size() == 8);
+  CHECK(s.prediction.hold.empty());  // every DoF extrapolated, as the paper
   CHECK(s.output.folder == "/data/s/ellitrack_out");
   CHECK(s.output.images.empty());
   CHECK(s.output.montage);
