@@ -77,6 +77,7 @@ int IndexOf(const std::vector<std::string>& names, const std::string& name) {
 struct Selection {
   std::vector<std::string> names;
   std::vector<int> tracked, reference;
+  std::vector<std::string> tracked_only, reference_only;  // without a selection: the names one file lacks
 };
 
 Selection Select(const std::vector<std::string>& tracked_names, const std::vector<std::string>& reference_names,
@@ -93,6 +94,10 @@ Selection Select(const std::vector<std::string>& tracked_names, const std::vecto
     }
     if (s.names.empty())
       throw InputError(tracked_file, "line 1", "no " + what + " in common with '" + reference_file + "'");
+    for (const std::string& name : tracked_names)
+      if (IndexOf(reference_names, name) < 0) s.tracked_only.push_back(name);
+    for (const std::string& name : reference_names)
+      if (IndexOf(tracked_names, name) < 0) s.reference_only.push_back(name);
     return s;
   }
   for (const std::string& name : selected) {
@@ -127,11 +132,20 @@ std::string FramesText(const std::vector<int>& frames) {
 }
 
 std::string Header(const std::string& tracked, const std::string& reference, const std::vector<int>& frames,
-                   int tracked_only, int reference_only) {
+                   int tracked_only, int reference_only, const std::vector<std::string>& tracked_columns = {},
+                   const std::vector<std::string>& reference_columns = {}) {
   std::string s = "compared " + FramesText(frames) + " of " + tracked + " with " + reference;
   if (tracked_only > 0) s += "; " + std::to_string(tracked_only) + " tracked frames not in the reference";
   if (reference_only > 0) s += "; " + std::to_string(reference_only) + " reference frames not tracked";
-  return s + "\n";
+  s += "\n";
+  // Columns one file lacks are left out; say which.
+  for (const auto& [columns, file] : {std::pair{&tracked_columns, &tracked}, std::pair{&reference_columns, &reference}}) {
+    if (columns->empty()) continue;
+    s += "not compared (only in " + *file + "):";
+    for (std::size_t i = 0; i < columns->size(); ++i) s += (i == 0 ? " " : ", ") + (*columns)[i];
+    s += "\n";
+  }
+  return s;
 }
 
 // Left-aligned first columns, right-aligned numbers, two spaces between columns.
@@ -199,7 +213,8 @@ PoseComparison ComparePoses(const io::PoseTable& tracked, const io::PoseTable& r
                             const std::string& reference_file) {
   const Selection sel = Select(tracked.dof_names, reference.dof_names, vars, "variable", tracked_file, reference_file);
   const FrameMatch match = MatchFrames(tracked.rows, reference.rows, tracked_file, reference_file);
-  PoseComparison out{tracked_file, reference_file, match.frames, match.tracked_only, match.reference_only, {}};
+  PoseComparison out{tracked_file, reference_file, match.frames, match.tracked_only, match.reference_only, {},
+                     sel.tracked_only, sel.reference_only};
   for (std::size_t v = 0; v < sel.names.size(); ++v) {
     const std::string& name = sel.names[v];
     const bool position = IsPositionVariable(name);
@@ -234,7 +249,7 @@ JointsComparison CompareJoints(const io::JointsTable& tracked, const io::JointsT
       Select(tracked.joint_names, reference.joint_names, joints, "joint", tracked_file, reference_file);
   const FrameMatch match = MatchFrames(tracked.rows, reference.rows, tracked_file, reference_file);
   JointsComparison out{tracked_file, reference_file, match.frames, match.tracked_only, match.reference_only, {},
-                       0.0, 0.0};
+                       0.0, 0.0, sel.tracked_only, sel.reference_only};
   double all_sq = 0.0;
   for (std::size_t j = 0; j < sel.names.size(); ++j) {
     JointError e{sel.names[j], 0, 0, 0, match.frames.front()};
@@ -455,7 +470,9 @@ std::string FormatTable(const PoseComparison& c) {
                     FormatNumber(e.max_error, decimals) + unit, FormatNumber(e.rms_error, decimals) + unit,
                     FormatNumber(e.mean_error, decimals) + unit, std::to_string(e.max_error_frame)});
   }
-  return Header(c.tracked_file, c.reference_file, c.frames, c.tracked_only, c.reference_only) + Layout(rows, 2);
+  return Header(c.tracked_file, c.reference_file, c.frames, c.tracked_only, c.reference_only, c.tracked_only_columns,
+                c.reference_only_columns) +
+         Layout(rows, 2);
 }
 
 std::string FormatTable(const JointsComparison& c) {
@@ -464,7 +481,9 @@ std::string FormatTable(const JointsComparison& c) {
     rows.push_back({e.name, FormatNumber(e.rms_mm, 1) + " mm", FormatNumber(e.max_mm, 1) + " mm",
                     FormatNumber(e.mean_mm, 1) + " mm", std::to_string(e.max_frame)});
   rows.push_back({"all", FormatNumber(c.rms_mm, 1) + " mm", FormatNumber(c.max_mm, 1) + " mm", "", ""});
-  return Header(c.tracked_file, c.reference_file, c.frames, c.tracked_only, c.reference_only) + Layout(rows, 1);
+  return Header(c.tracked_file, c.reference_file, c.frames, c.tracked_only, c.reference_only, c.tracked_only_columns,
+                c.reference_only_columns) +
+         Layout(rows, 1);
 }
 
 std::string FormatTable(const OrientationComparison& c) {
@@ -498,6 +517,7 @@ nlohmann::json ToJson(const PoseComparison& c) {
           {"kind", "pose"},           {"tracked", c.tracked_file},
           {"reference", c.reference_file}, {"frames", c.frames},
           {"tracked_only", c.tracked_only}, {"reference_only", c.reference_only},
+          {"tracked_only_columns", c.tracked_only_columns}, {"reference_only_columns", c.reference_only_columns},
           {"variables", vars}};
 }
 
@@ -513,6 +533,7 @@ nlohmann::json ToJson(const JointsComparison& c) {
           {"kind", "joints"},         {"tracked", c.tracked_file},
           {"reference", c.reference_file}, {"frames", c.frames},
           {"tracked_only", c.tracked_only}, {"reference_only", c.reference_only},
+          {"tracked_only_columns", c.tracked_only_columns}, {"reference_only_columns", c.reference_only_columns},
           {"joints", joints},         {"rms_mm", c.rms_mm},
           {"max_mm", c.max_mm}};
 }

@@ -53,6 +53,9 @@ struct PoseComparison {
   int tracked_only = 0;                      // tracked rows whose frame the reference lacks
   int reference_only = 0;                    // and the other way round
   std::vector<VariableError> variables;      // in the order requested / of the reference
+  // Without a selection: the DoF columns only one file has (not compared; in
+  // that file's order). Empty with one (the others are left out by request).
+  std::vector<std::string> tracked_only_columns, reference_only_columns;
 };
 
 struct JointError {
@@ -71,6 +74,7 @@ struct JointsComparison {
   std::vector<JointError> joints;
   double rms_mm = 0.0;     // over every joint and frame
   double max_mm = 0.0;
+  std::vector<std::string> tracked_only_columns, reference_only_columns;  // joints, as PoseComparison's
 };
 
 // Tracked − reference for a variable: plain for positions, wrapped into

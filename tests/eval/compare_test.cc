@@ -99,11 +99,19 @@ TEST_CASE("ComparePoses matches rows by frame number and selects variables") {
     CHECK(c.variables[1].name == "l_knee_flexion");
     CHECK(c.variables[1].max_error == Approx(1.0));
     CHECK(c.variables[1].max_error_frame == 1);
+    // The columns one file lacks are named, in the table and the JSON.
+    CHECK(c.tracked_only_columns == std::vector<std::string>{"score2"});
+    CHECK(c.reference_only_columns == std::vector<std::string>{"root_y"});
+    CHECK_THAT(FormatTable(c), Contains("not compared (only in tracked): score2\n") &&
+                                   Contains("not compared (only in reference): root_y\n"));
+    CHECK(ToJson(c)["reference_only_columns"] == nlohmann::json::array({"root_y"}));
   }
   SECTION("--vars picks and orders") {
     const PoseComparison c = ComparePoses(trk, ref, {"l_knee_flexion"});
     REQUIRE(c.variables.size() == 1);
     CHECK(c.variables[0].name == "l_knee_flexion");
+    CHECK(c.tracked_only_columns.empty());  // the rest left out by request
+    CHECK(c.reference_only_columns.empty());
   }
   SECTION("unknown variable names the file that lacks it") {
     CHECK_THROWS_AS(ComparePoses(trk, ref, {"neck_flexion"}, "t.csv", "r.csv"), InputError);
