@@ -27,17 +27,6 @@ std::vector<int> FreeOnly(const std::vector<int>& dofs, const std::vector<bool>&
   return out;
 }
 
-std::vector<int> ResolveList(const body::BodyModel& model, const Fields& f, const std::string& key,
-                             const std::vector<std::string>& names) {
-  std::vector<int> out;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    const std::vector<int> d = ResolveDofs(model, names[i]);
-    if (d.empty()) f.Fail(key + "[" + std::to_string(i) + "]", "unknown DoF or joint '" + names[i] + "'");
-    out.insert(out.end(), d.begin(), d.end());
-  }
-  return out;
-}
-
 Round ParseRound(const Fields& f, const Round& fallback) {
   Round r = fallback;
   f.CheckKeys({"level", "step_scale", "method", "min_step_scale", "shrink", "whole_body", "stages"});
@@ -68,7 +57,7 @@ Stage ParseStage(const Fields& f, const body::BodyModel& model) {
   s.name = f.String("name").value_or("");
   const auto dofs = f.Strings("dofs");  // may be empty: a stage that only adds segments
   if (!dofs) f.Fail("dofs", "missing (the DoF the stage optimises; [] for none)");
-  s.dofs = ResolveList(model, f, "dofs", *dofs);
+  s.dofs = ResolveDofList(model, f, "dofs", *dofs);
   const auto segments = f.Strings("segments").value_or(std::vector<std::string>{});
   for (std::size_t i = 0; i < segments.size(); ++i) {
     const int seg = model.FindSegment(segments[i]);
@@ -126,6 +115,17 @@ std::vector<int> ResolveDofs(const body::BodyModel& model, const std::string& na
   return {};
 }
 
+std::vector<int> ResolveDofList(const body::BodyModel& model, const Fields& f, const std::string& key,
+                                const std::vector<std::string>& names) {
+  std::vector<int> out;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::vector<int> d = ResolveDofs(model, names[i]);
+    if (d.empty()) f.Fail(key + "[" + std::to_string(i) + "]", "unknown DoF or joint '" + names[i] + "'");
+    out.insert(out.end(), d.begin(), d.end());
+  }
+  return out;
+}
+
 Schedule DefaultSchedule(const body::BodyModel& model) {
   struct Def {
     const char* name;
@@ -177,7 +177,7 @@ Schedule ParseSchedule(const toml::table& table, const body::BodyModel& model, c
   top.CheckKeys({"fixed", "max_evaluations", "branch_check", "round", "stage"});
   Schedule sched = DefaultSchedule(model);
   if (const auto fixed = top.Strings("fixed"))
-    for (int d : ResolveList(model, top, "fixed", *fixed)) sched.free[static_cast<std::size_t>(d)] = false;
+    for (int d : ResolveDofList(model, top, "fixed", *fixed)) sched.free[static_cast<std::size_t>(d)] = false;
   if (const auto me = top.Number("max_evaluations")) {
     if (!(*me >= 1) || *me != std::floor(*me)) top.Fail("max_evaluations", "must be a whole number >= 1");
     sched.max_evaluations = static_cast<long>(*me);

@@ -161,4 +161,11 @@ std::string FormatSchedule(const Schedule& schedule, const body::BodyModel& mode
 // angles). Empty when unknown.
 std::vector<int> ResolveDofs(const body::BodyModel& model, const std::string& name);
 
+class Fields;  // track/toml_fields.h
+
+// ResolveDofs of each name of the list at `key` of `f`, concatenated in
+// order; an unknown name fails as `<key>[i]: unknown DoF or joint '<name>'`.
+std::vector<int> ResolveDofList(const body::BodyModel& model, const Fields& f, const std::string& key,
+                                const std::vector<std::string>& names);
+
 }  // namespace ellitrack::track

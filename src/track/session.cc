@@ -100,14 +100,7 @@ void ParsePrediction(const Fields& f, Session& s) {
   s.prediction.max_change_m = f.NonNegative("max_change_m", s.prediction.max_change_m);
   s.prediction.max_change_deg = f.NonNegative("max_change_deg", s.prediction.max_change_deg);
   // DoF or joint names held at the last result (the model is loaded by now); default none.
-  if (const auto hold = f.Strings("hold")) {
-    s.prediction.hold.clear();
-    for (std::size_t i = 0; i < hold->size(); ++i) {
-      const std::vector<int> d = ResolveDofs(s.model, (*hold)[i]);
-      if (d.empty()) f.Fail("hold[" + std::to_string(i) + "]", "unknown DoF or joint '" + (*hold)[i] + "'");
-      s.prediction.hold.insert(s.prediction.hold.end(), d.begin(), d.end());
-    }
-  }
+  if (const auto hold = f.Strings("hold")) s.prediction.hold = ResolveDofList(s.model, f, "hold", *hold);
 }
 
 // [refine.split] (docs/session.md) over `fallback`: each key given replaces its value.
