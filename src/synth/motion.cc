@@ -34,24 +34,26 @@ Motion LoadMotion(const std::string& path, const body::BodyModel& model) {
   // 240.01), else rounded to 0.001 frames/s (29.97).
   const double rows = static_cast<double>(m.times.size() - 1);
   const double measured = rows / (m.times.back() - m.times.front());
-  auto fits = [&](double fps, double tolerance_s) {
-    for (std::size_t i = 0; i < m.times.size(); ++i)
-      if (std::abs(m.times[i] - m.times.front() - static_cast<double>(i) / fps) > tolerance_s) return false;
-    return true;
+  // The first row more than `tolerance_s` off even spacing at `fps`; none: the row count.
+  auto first_off = [&](double fps, double tolerance_s) {
+    std::size_t i = 0;
+    while (i < m.times.size() && std::abs(m.times[i] - m.times.front() - static_cast<double>(i) / fps) <= tolerance_s)
+      ++i;
+    return i;
   };
   m.fps = std::round(1000.0 * measured) / 1000.0;
-  if (std::round(measured) >= 1.0 && fits(std::round(measured), 1e-6)) m.fps = std::round(measured);
+  if (std::round(measured) >= 1.0 && first_off(std::round(measured), 1e-6) == m.times.size())
+    m.fps = std::round(measured);
   // Below one frame per second is no video's rate: times in milliseconds?
   if (!(m.fps >= 1.0))
     throw InputError(path, "frame " + std::to_string(m.frames[1]) + ": time",
                      "the rows' rate would be " + std::to_string(m.fps) +
                          " frames/s: times are seconds (milliseconds given?)");
   // A time more than 15 % of a frame off the even spacing: not one video's frames.
-  for (std::size_t i = 0; i < m.times.size(); ++i)
-    if (std::abs(m.times[i] - m.times.front() - static_cast<double>(i) / m.fps) > 0.15 / m.fps)
-      throw InputError(path, "frame " + std::to_string(m.frames[i]) + ": time",
-                       "rows must be evenly spaced in time (one video's frames; the rows' rate is " +
-                           std::to_string(m.fps) + " frames/s, times in seconds)");
+  if (const std::size_t i = first_off(m.fps, 0.15 / m.fps); i < m.times.size())
+    throw InputError(path, "frame " + std::to_string(m.frames[i]) + ": time",
+                     "rows must be evenly spaced in time (one video's frames; the rows' rate is " +
+                         std::to_string(m.fps) + " frames/s, times in seconds)");
   return m;
 }
 
