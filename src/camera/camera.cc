@@ -189,10 +189,40 @@ std::vector<cv::Point2d> ProjectAll(const Camera& camera, const std::vector<cv::
   return out;
 }
 
+namespace {
+
+// OpenCV's iterative undistortion run until the point reprojects within
+// 1e-9 px (its default stops after 5 iterations, which leaves up to a few
+// hundredths of a pixel near the corners of a wide-angle lens).
+std::vector<cv::Point2d> NormalisedFromPixels(const Camera& camera, const std::vector<cv::Point2d>& pixels) {
+  std::vector<cv::Point2d> out;
+  if (pixels.empty()) return out;
+  cv::undistortPoints(pixels, out, CameraMatrixCv(camera), DistortionCv(camera), cv::noArray(), cv::noArray(),
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-9));
+  return out;
+}
+
+}  // namespace
+
 glm::dvec2 NormalisedFromPixel(const Camera& camera, const glm::dvec2& pixel) {
-  std::vector<cv::Point2d> in{{pixel.x, pixel.y}}, out;
-  cv::undistortPoints(in, out, CameraMatrixCv(camera), DistortionCv(camera));
+  const std::vector<cv::Point2d> out = NormalisedFromPixels(camera, {{pixel.x, pixel.y}});
   return {out[0].x, out[0].y};
+}
+
+cv::Mat NormalisedCoordinateMap(const Camera& camera) {
+  std::vector<cv::Point2d> pixels;
+  pixels.reserve(static_cast<std::size_t>(camera.width) * static_cast<std::size_t>(camera.height));
+  for (int v = 0; v < camera.height; ++v)
+    for (int u = 0; u < camera.width; ++u) pixels.emplace_back(u, v);
+  const std::vector<cv::Point2d> normalised = NormalisedFromPixels(camera, pixels);
+  cv::Mat map(camera.height, camera.width, CV_64FC2);
+  for (int v = 0; v < camera.height; ++v)
+    for (int u = 0; u < camera.width; ++u) {
+      const cv::Point2d& n = normalised[static_cast<std::size_t>(v) * static_cast<std::size_t>(camera.width) +
+                                        static_cast<std::size_t>(u)];
+      map.at<cv::Vec2d>(v, u) = cv::Vec2d(n.x, n.y);
+    }
+  return map;
 }
 
 Ray BackProject(const Camera& camera, const glm::dvec2& pixel) {

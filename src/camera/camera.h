@@ -71,8 +71,13 @@ std::optional<glm::dvec2> Project(const Camera& camera, const glm::dvec3& x_worl
 std::vector<cv::Point2d> ProjectAll(const Camera& camera, const std::vector<cv::Point3d>& x_world);
 
 // Undistorted normalised coordinates (x/z, y/z) of a distorted pixel
-// (OpenCV's iterative undistortPoints).
+// (OpenCV's iterative undistortPoints, run until the point reprojects within
+// 1e-9 px).
 glm::dvec2 NormalisedFromPixel(const Camera& camera, const glm::dvec2& pixel);
+// The same for every pixel centre of the image: CV_64FC2, height x width,
+// element (v, u) = (x/z, y/z) of the ray that pixel (u, v) records. What a
+// renderer of distorted images casts (synth/target_render.h).
+cv::Mat NormalisedCoordinateMap(const Camera& camera);
 
 // Ray through a distorted pixel: origin = camera centre, unit direction, both
 // in world coordinates (metres).

@@ -32,8 +32,11 @@ bool ValidName(const std::string& name) {
   return true;
 }
 
+camera::Camera MakeCamera(const SceneCamera& c);
+
 SceneCamera ParseCamera(const Fields& f) {
-  f.CheckKeys({"name", "position", "look_at", "width", "height", "hfov", "focal"});
+  f.CheckKeys({"name", "position", "look_at", "width", "height", "hfov", "focal", "aspect", "principal_point", "roll",
+               "distortion"});
   SceneCamera c;
   c.name = f.String("name").value_or("");
   if (!ValidName(c.name)) f.Fail("name", "required: letters, digits, '_' or '-' (it names a folder)");
@@ -53,7 +56,49 @@ SceneCamera ParseCamera(const Fields& f) {
     if (!(*focal > 0)) f.Fail("focal", "must be > 0 pixels");
     c.focal_px = *focal;
   }
+  c.aspect = f.Positive("aspect", c.aspect);
+  if (c.aspect < 0.5 || c.aspect > 2.0) f.Fail("aspect", "must be in [0.5, 2] (fy / fx)");
+  if (const std::optional<std::vector<double>> pp = f.Numbers("principal_point")) {
+    if (pp->size() != 2) f.Fail("principal_point", "expected [cx, cy] in pixels");
+    if ((*pp)[0] < -0.5 || (*pp)[0] > c.width - 0.5 || (*pp)[1] < -0.5 || (*pp)[1] > c.height - 0.5)
+      f.Fail("principal_point", "must lie inside the image (pixel centres from (0, 0) to (width - 1, height - 1))");
+    c.principal_point = glm::dvec2((*pp)[0], (*pp)[1]);
+  }
+  c.roll_deg = f.Number("roll").value_or(0.0);
+  if (!(std::abs(c.roll_deg) <= 180.0)) f.Fail("roll", "must be in [-180, 180] degrees");
+  if (const std::optional<std::vector<double>> d = f.Numbers("distortion")) {
+    if (d->size() != 5) f.Fail("distortion", "expected [k1, k2, p1, p2, k3] (OpenCV's order)");
+    std::copy(d->begin(), d->end(), c.distortion.begin());
+    if (!camera::DistortionMonotonic(MakeCamera(c)))
+      f.Fail("distortion", "folds the image back on itself before its corners (radial distortion not increasing)");
+  }
   return c;
+}
+
+camera::Camera MakeCamera(const SceneCamera& c) {
+  // engine::synthetic::LookAtView: image x horizontal (world z up is up in
+  // the image; a camera looking straight down has +x up), principal point at
+  // the image centre; then the exact focal lengths, principal point and roll.
+  const double hfov_deg = 2.0 * glm::degrees(std::atan(0.5 * c.width / c.focal_px));
+  const engine::View v = engine::synthetic::LookAtView(c.position, c.look_at, c.width, c.height, hfov_deg);
+  camera::Camera out;
+  out.name = c.name;
+  out.width = v.width;
+  out.height = v.height;
+  out.fx = c.focal_px;
+  out.fy = c.focal_px * c.aspect;
+  out.cx = c.principal_point ? c.principal_point->x : v.cx;
+  out.cy = c.principal_point ? c.principal_point->y : v.cy;
+  out.distortion = c.distortion;
+  // The rolled camera's axes in the aimed camera's frame: x' = (cos, sin, 0),
+  // y' = (-sin, cos, 0); cam'_from_cam holds them as rows.
+  const double r = glm::radians(c.roll_deg), cr = std::cos(r), sr = std::sin(r);
+  glm::dmat3 roll(1.0);  // column-major: roll[col][row]
+  roll[0][0] = cr, roll[1][0] = sr;
+  roll[0][1] = -sr, roll[1][1] = cr;
+  out.cam_from_world.rotation = roll * v.cam_from_world.rotation;
+  out.cam_from_world.translation = roll * v.cam_from_world.translation;
+  return out;
 }
 
 Background ParseBackground(const Fields& f) {
@@ -121,6 +166,7 @@ Scene ScaledScene(const Scene& scene, double scale) {
     c.width = std::max(1, static_cast<int>(std::lround(c.width * scale)));
     c.height = std::max(1, static_cast<int>(std::lround(c.height * scale)));
     c.focal_px *= scale;
+    if (c.principal_point) *c.principal_point = (*c.principal_point + 0.5) * scale - 0.5;
   }
   out.background.texture_px *= scale;
   return out;
@@ -128,30 +174,19 @@ Scene ScaledScene(const Scene& scene, double scale) {
 
 std::vector<engine::View> SceneViews(const Scene& scene) {
   std::vector<engine::View> views;
-  for (const SceneCamera& c : scene.cameras) {
-    // engine::synthetic::LookAtView: image x horizontal (world z up is up in
-    // the image; a camera looking straight down has +x up), principal point
-    // at the image centre; then the exact focal length.
-    const double hfov_deg = 2.0 * glm::degrees(std::atan(0.5 * c.width / c.focal_px));
-    engine::View v = engine::synthetic::LookAtView(c.position, c.look_at, c.width, c.height, hfov_deg);
-    v.fx = v.fy = c.focal_px;
+  for (const camera::Camera& c : SceneCameras(scene)) {
+    engine::View v;
+    v.fx = c.fx, v.fy = c.fy, v.cx = c.cx, v.cy = c.cy;
+    v.width = c.width, v.height = c.height;
+    v.cam_from_world = c.cam_from_world;
     views.push_back(v);
   }
   return views;
 }
 
 camera::CameraSet SceneCameras(const Scene& scene) {
-  const std::vector<engine::View> views = SceneViews(scene);
   camera::CameraSet out;
-  for (std::size_t i = 0; i < views.size(); ++i) {
-    camera::Camera c;
-    c.name = scene.cameras[i].name;
-    c.width = views[i].width;
-    c.height = views[i].height;
-    c.fx = views[i].fx, c.fy = views[i].fy, c.cx = views[i].cx, c.cy = views[i].cy;
-    c.cam_from_world = views[i].cam_from_world;
-    out.push_back(c);
-  }
+  for (const SceneCamera& c : scene.cameras) out.push_back(MakeCamera(c));
   return out;
 }
 

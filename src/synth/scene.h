@@ -3,10 +3,12 @@
 //
 // Frames and units: world frame, metres, right-handed, z up; in these scenes
 // x is the anterior-posterior direction of travel and y lateral. Cameras are
-// pinholes without distortion, image axes as OpenCV's (x right, y down, z
-// along the optical axis), their pose stored as `cam_from_world`; pixel
-// convention: the centre of the top-left pixel is at (0, 0), the principal
-// point is the image centre ((width - 1) / 2, (height - 1) / 2).
+// pinholes with optional lens distortion (camera/camera.h's model), image
+// axes as OpenCV's (x right, y down, z along the optical axis), their pose
+// stored as `cam_from_world`; pixel convention: the centre of the top-left
+// pixel is at (0, 0); by default the principal point is the image centre
+// ((width - 1) / 2, (height - 1) / 2), the pixels square, no roll and no
+// distortion.
 //
 //   [[camera]]                       # one or more
 //   name = "front"                   # required, unique, [A-Za-z0-9_-]
@@ -16,6 +18,10 @@
 //   height = 576                     # required; pixels
 //   hfov = 40                        # horizontal field of view, degrees, or ...
 //   focal = 1000                     # ... focal length in pixels (exactly one of the two)
+//   aspect = 1.0                     # fy / fx (non-square pixels), in [0.5, 2]
+//   principal_point = [383.5, 287.5] # pixels, inside the image; default its centre
+//   roll = 0                         # degrees about the optical axis (see SceneCamera)
+//   distortion = [k1, k2, p1, p2, k3]  # OpenCV's model; default none; must not fold the image
 //   [lighting]                       # as in session files (track/lighting_toml.h)
 //   ambient = 0.3
 //   [[lighting.light]]
@@ -29,7 +35,9 @@
 // Unknown keys are errors; errors are InputError "<file>: <key>: <reason>".
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,7 +53,14 @@ struct SceneCamera {
   glm::dvec3 position{0.0};  // metres, world
   glm::dvec3 look_at{0.0};   // metres, world
   int width = 0, height = 0;  // pixels
-  double focal_px = 0.0;      // fx = fy, pixels (hfov converted on reading)
+  double focal_px = 0.0;      // fx, pixels (hfov converted on reading)
+  double aspect = 1.0;        // fy / fx
+  std::optional<glm::dvec2> principal_point;  // pixels; nullopt: the image centre
+  // Turn of the camera about its optical axis, degrees, after aiming it:
+  // positive turns its x axis towards its y axis (clockwise seen from behind
+  // the camera), so the scene turns anticlockwise in the image.
+  double roll_deg = 0.0;
+  std::array<double, 5> distortion{};  // k1, k2, p1, p2, k3 (camera::Camera)
 };
 
 struct Background {
@@ -68,12 +83,15 @@ Scene ParseScene(const std::string& toml_text, const std::string& path);
 
 // The scene with every image scaled by `scale` (> 0): sizes rounded (at
 // least 1 px), focal lengths and the background's texture_px multiplied by
-// the same factor, so the field of view stays (a quick small preview).
+// the same factor, a given principal point moved with the pixel grid
+// ((c + 0.5) scale - 0.5), so the field of view stays (a quick small preview).
+// Distortion acts on normalised coordinates and stays.
 Scene ScaledScene(const Scene& scene, double scale);
 
-// The cameras (zero distortion) in scene order.
+// The cameras (with their distortion) in scene order: what Calib.toml holds.
 camera::CameraSet SceneCameras(const Scene& scene);
-// The engine's views of the same cameras.
+// The engine's views of the same cameras: their undistorted pinholes (same K
+// and pose), which is what the tracker renders after undistorting the images.
 std::vector<engine::View> SceneViews(const Scene& scene);
 
 }  // namespace ellitrack::synth

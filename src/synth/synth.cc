@@ -123,6 +123,12 @@ SynthResult WriteSynthSequence(const Scene& scene, const body::BodyModel& model,
   for (const SceneCamera& c : scene.cameras) folders.push_back(c.name);
   for (const std::string& sub : folders) CreateFolder((fs::path(dir) / sub).string(), "output folder");
 
+  // A lens with distortion records each pixel along its own ray: the
+  // renderer casts those (the tracker undistorts the images back to the
+  // pinholes of `views`).
+  std::vector<cv::Mat> rays(cameras.size());
+  for (std::size_t i = 0; i < cameras.size(); ++i)
+    if (cameras[i].HasDistortion()) rays[i] = camera::NormalisedCoordinateMap(cameras[i]);
   const TargetBody target = MakeTargetBody(model, options.body);
   const std::vector<std::string> dof_names = body::DofNames(model), point_names = body::PointNames(model);
   const double fps = motion.fps;
@@ -149,7 +155,7 @@ SynthResult WriteSynthSequence(const Scene& scene, const body::BodyModel& model,
     const body::Pose& pose = motion.poses[static_cast<std::size_t>(range.begin + k)];
     const std::vector<Capsule> capsules = PoseCapsules(model, target, pose);
     for (std::size_t i = 0; i < views.size(); ++i) {
-      const cv::Mat clean = RenderTarget(capsules, views[i], scene.lighting, backgrounds[i]);
+      const cv::Mat clean = RenderTarget(capsules, views[i], scene.lighting, backgrounds[i], nullptr, rays[i]);
       io::WritePng(FramePath(dir, cameras[i].name, k),
                    ApplySensor(clean, options.sensor,
                                MixSeed(options.seed, static_cast<std::uint32_t>(range.begin + k), static_cast<std::uint32_t>(i))));

@@ -76,6 +76,34 @@ TEST_CASE("Undistortion maps send a distorted pixel to its pinhole position") {
   }
 }
 
+TEST_CASE("The normalised-coordinate map holds the ray each distorted pixel records") {
+  Camera c = Distorted();
+  c.width = 320;  // a wide-angle lens on a small image: the corners are where 5 iterations fall short
+  c.height = 180;
+  c.fx = 210.0;
+  c.fy = 212.0;
+  c.cx = 163.4;
+  c.cy = 86.9;
+  REQUIRE(DistortionMonotonic(c));
+  const cv::Mat map = NormalisedCoordinateMap(c);
+  REQUIRE(map.type() == CV_64FC2);
+  REQUIRE(map.size() == cv::Size(320, 180));
+  double worst = 0.0;
+  for (int v = 0; v < c.height; ++v)
+    for (int u = 0; u < c.width; ++u) {
+      const cv::Vec2d n = map.at<cv::Vec2d>(v, u);
+      // The ray's world point at depth 1 projects back onto the pixel's centre.
+      const glm::dvec3 xw = glm::transpose(c.cam_from_world.rotation) * (glm::dvec3(n[0], n[1], 1.0) - c.cam_from_world.translation);
+      const auto p = Project(c, xw);
+      REQUIRE(p.has_value());
+      worst = std::max(worst, std::hypot(p->x - u, p->y - v));
+    }
+  CHECK(worst < 1e-6);
+  const glm::dvec2 one = NormalisedFromPixel(c, {0.0, 0.0});  // the corner, one pixel at a time
+  CHECK(one.x == Approx(map.at<cv::Vec2d>(0, 0)[0]).margin(1e-12));
+  CHECK(one.y == Approx(map.at<cv::Vec2d>(0, 0)[1]).margin(1e-12));
+}
+
 TEST_CASE("Validate rejects nonsense cameras with the field named") {
   Camera c = Distorted();
   REQUIRE_NOTHROW(Validate(c, "f.toml"));

@@ -4,8 +4,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <opencv2/imgproc.hpp>
+
 #include "body/kinematics.h"
+#include "camera/camera.h"
 #include "engine/cpu_engine.h"
+#include "engine/synthetic_scene.h"
 #include "synth/background.h"
 #include "synth/target_body.h"
 #include "synth_test_util.h"
@@ -51,6 +55,59 @@ TEST_CASE("with ellipsoids, the target renderer matches the engine's CPU twin pi
       CHECK(colour_off == 0);  // within 1/255 everywhere else
     }
   }
+}
+
+TEST_CASE("through a lens with distortion the renderer draws the image that undistorts to the pinhole's") {
+  const body::BodyModel& model = testing::Adult();
+  const Scene scene = testing::PaperScene(0.5);
+  // A wide-angle camera (70 degrees, 384 x 288) 3 m away, aimed beside the
+  // body so that it fills the outer part of the image, where a lens bends most.
+  const engine::View pinhole = engine::synthetic::LookAtView({0.3, -3.0, 1.4}, {0.9, 0.0, 1.6}, 384, 288, 70.0);
+  camera::Camera lens;
+  lens.name = "wide";
+  lens.width = pinhole.width, lens.height = pinhole.height;
+  lens.fx = pinhole.fx, lens.fy = pinhole.fy, lens.cx = pinhole.cx, lens.cy = pinhole.cy;
+  lens.cam_from_world = pinhole.cam_from_world;
+  const std::vector<Capsule> caps = PoseCapsules(model, MakeTargetBody(model), testing::TestPose(2));
+  cv::Mat pin_mask, lens_mask, flat_mask;
+  const cv::Mat pin = RenderTarget(caps, pinhole, scene.lighting, cv::Mat(), &pin_mask);
+  // Zero distortion through the map path: the pinhole image, but for
+  // silhouette pixels whose centre lies on an edge (1 / fx vs a division).
+  const cv::Mat flat =
+      RenderTarget(caps, pinhole, scene.lighting, cv::Mat(), &flat_mask, camera::NormalisedCoordinateMap(lens));
+  CHECK(cv::countNonZero(flat_mask != pin_mask) <= 3);
+  // A wide-angle lens's barrel distortion (about 20 px at the image's corners).
+  lens.distortion = {-0.25, 0.06, 0.002, -0.001, 0.0};
+  REQUIRE(camera::DistortionMonotonic(lens));
+  const cv::Mat distorted =
+      RenderTarget(caps, pinhole, scene.lighting, cv::Mat(), &lens_mask, camera::NormalisedCoordinateMap(lens));
+  CHECK_THROWS(RenderTarget(caps, pinhole, scene.lighting, cv::Mat(), nullptr, cv::Mat(10, 10, CV_64FC2)));
+  // Where the body is, the distorted image is not the pinhole's ...
+  const int body = cv::countNonZero(pin_mask != 255);
+  REQUIRE(body > 1000);
+  const int moved = cv::countNonZero(lens_mask != pin_mask);
+  INFO(body << " body pixels; " << moved << " differ in the distorted image's mask");
+  CHECK(moved > body / 20);
+  // ... but undistorted as the tracker does (bilinear remap), it is, up to
+  // the interpolation: a pixel of it mixes the scene within about 2 px of
+  // where the pinhole's pixel looks, so it differs from the pinhole's by no
+  // more than the pinhole image's range over the 5 x 5 pixels around it.
+  cv::Mat pin_grey, lo, hi;
+  cv::cvtColor(pin, pin_grey, cv::COLOR_RGB2GRAY);
+  cv::erode(pin_grey, lo, cv::Mat::ones(5, 5, CV_8U));
+  cv::dilate(pin_grey, hi, cv::Mat::ones(5, 5, CV_8U));
+  cv::Mat range = hi - lo;
+  auto off = [&](const cv::Mat& image) {  // pixels further off the pinhole's than that (+ 3 levels of rounding)
+    cv::Mat grey, diff;
+    cv::cvtColor(image, grey, cv::COLOR_RGB2GRAY);
+    cv::absdiff(grey, pin_grey, diff);
+    return cv::countNonZero(diff > range + 3);
+  };
+  const int lens_off = off(camera::UndistortImage(lens, distorted));
+  INFO(lens_off << " pixels further off than the interpolation explains");
+  CHECK(lens_off == 0);
+  // Undistorting the pinhole image instead (the wrong model for it) is far off.
+  CHECK(off(camera::UndistortImage(lens, pin)) > body / 20);
 }
 
 TEST_CASE("the target renderer draws over the background and is fast enough at 768 x 576") {
