@@ -69,8 +69,19 @@ SceneCamera ParseCamera(const Fields& f) {
   if (const std::optional<std::vector<double>> d = f.Numbers("distortion")) {
     if (d->size() != 5) f.Fail("distortion", "expected [k1, k2, p1, p2, k3] (OpenCV's order)");
     std::copy(d->begin(), d->end(), c.distortion.begin());
-    if (!camera::DistortionMonotonic(MakeCamera(c)))
+    const camera::Camera cam = MakeCamera(c);
+    if (!camera::DistortionMonotonic(cam))
       f.Fail("distortion", "folds the image back on itself before its corners (radial distortion not increasing)");
+    // The renderer casts each pixel's ray (its undistortion): a barrel lens's
+    // corners look further out than the pinhole's, so check they invert.
+    for (const glm::dvec2 corner : {glm::dvec2(0, 0), glm::dvec2(c.width - 1, 0), glm::dvec2(0, c.height - 1),
+                                    glm::dvec2(c.width - 1, c.height - 1)}) {
+      const glm::dvec2 n = camera::NormalisedFromPixel(cam, corner);
+      const glm::dvec3 x = cam.Centre() + glm::transpose(cam.cam_from_world.rotation) * glm::dvec3(n, 1.0);
+      const std::optional<glm::dvec2> back = camera::Project(cam, x);
+      if (!back || !(glm::length(*back - corner) < 1e-3))
+        f.Fail("distortion", "cannot be inverted at the image's corners (the lens model folds beyond them)");
+    }
   }
   return c;
 }

@@ -146,6 +146,9 @@ TEST_CASE("a camera may have non-square pixels, an off-centre principal point, r
   CHECK_THAT(Error(m + "distortion = [0.1, 0.0]\n"), Contains("camera[0].distortion: expected [k1, k2, p1, p2, k3]"));
   CHECK_THAT(Error(m + "distortion = [-5, 0, 0, 0, 0]\n"), Contains("camera[0].distortion: folds the image"));
   CHECK_THAT(Error(m + "distortion = [nan, 0, 0, 0, 0]\n"), Contains("camera[0].distortion: must hold finite numbers"));
+  // Monotonic over the pinhole's corners, but a barrel this strong never
+  // reaches the image's corners from inside: no ray for them.
+  CHECK_THAT(Error(m + "distortion = [-1.2, 0, 0, 0, 0]\n"), Contains("camera[0].distortion: cannot be inverted"));
 }
 
 TEST_CASE("scene errors are one line naming the file and the key") {
