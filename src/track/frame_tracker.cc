@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <optional>
 
+#include "body/customise.h"
+#include "body/kinematics.h"
 #include "core/error.h"
+#include "engine/batch_prep.h"
 #include "track/moves.h"
 
 namespace ellitrack::track {
@@ -167,11 +171,35 @@ body::Pose BranchCheck(Objective& objective, const body::BodyModel& model, const
 
 }  // namespace
 
-FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, const Schedule& schedule,
+double BodyHeightPx(const engine::Engine& engine, const body::BodyModel& model, const body::Pose& pose) {
+  const glm::dvec3 root = body::JointCentres(model, pose).at(0);
+  const double stature = body::Stature(model);
+  std::vector<double> px;
+  for (int v = 0; v < engine.num_views(); ++v) {
+    const engine::View& view = engine.view(v);
+    const double depth = (view.cam_from_world * root).z;
+    if (depth > engine::kNearPlane) px.push_back(stature * std::sqrt(view.fx * view.fy) / depth);
+  }
+  if (px.empty()) return 0.0;
+  std::sort(px.begin(), px.end());
+  const std::size_t n = px.size();
+  return n % 2 ? px[n / 2] : 0.5 * (px[n / 2 - 1] + px[n / 2]);
+}
+
+Schedule LevelsForBody(const Schedule& schedule, double body_px) {
+  Schedule out = schedule;
+  if (!(schedule.min_body_px > 0)) return out;
+  for (Round& r : out.rounds)
+    while (r.level > 0 && body_px / std::ldexp(1.0, r.level) < schedule.min_body_px) --r.level;
+  return out;
+}
+
+FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, const Schedule& given,
                        const body::Pose& start, const TrackOptions& options) {
   if (static_cast<int>(start.dof.size()) != model.DofCount())
     throw InvalidArgument("TrackFrame: start pose has " + std::to_string(start.dof.size()) + " DoF; the model has " +
                           std::to_string(model.DofCount()));
+  const Schedule schedule = LevelsForBody(given, BodyHeightPx(engine, model, start));
   const auto t0 = std::chrono::steady_clock::now();
   EngineObjective objective(engine, model, options.score);
   FrameResult result;

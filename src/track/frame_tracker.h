@@ -60,7 +60,20 @@ struct TrackOptions {
   std::optional<SensitivityOptions> sensitivity;
 };
 
-// Tracks one frame from `start`. The engine must have its scene and this
+// The body's height in pixels at full resolution as the engine's views show
+// it at `pose`: per view, body::Stature(model) x sqrt(fx fy) / the camera
+// depth of the root joint; the median over the views that have the root in
+// front (0 when none do). Pose-independent but for the root's position, so
+// a tucked body counts as tall as a stretched one.
+double BodyHeightPx(const engine::Engine& engine, const body::BodyModel& model, const body::Pose& pose);
+
+// `schedule` with every round's level lowered to the coarsest one at which
+// the body stays at least `schedule.min_body_px` tall (body_px / 2^level),
+// level 0 at worst; unchanged when min_body_px is 0.
+Schedule LevelsForBody(const Schedule& schedule, double body_px);
+
+// Tracks one frame from `start`, its rounds at LevelsForBody(schedule,
+// BodyHeightPx(engine, model, start)) (StageTiming::level records them). The engine must have its scene and this
 // frame's images set (with as many pyramid levels as the schedule uses, and
 // backgrounds when options.score.weights.background).
 // Borrows everything. Throws InvalidArgument for a start pose of the wrong

@@ -174,7 +174,7 @@ Schedule DefaultSchedule(const body::BodyModel& model) {
 Schedule ParseSchedule(const toml::table& table, const body::BodyModel& model, const std::string& file,
                        const std::string& prefix) {
   const Fields top(table, file, prefix);
-  top.CheckKeys({"fixed", "max_evaluations", "branch_check", "round", "stage"});
+  top.CheckKeys({"fixed", "max_evaluations", "branch_check", "min_body_px", "round", "stage"});
   Schedule sched = DefaultSchedule(model);
   if (const auto fixed = top.Strings("fixed"))
     for (int d : ResolveDofList(model, top, "fixed", *fixed)) sched.free[static_cast<std::size_t>(d)] = false;
@@ -183,6 +183,7 @@ Schedule ParseSchedule(const toml::table& table, const body::BodyModel& model, c
     sched.max_evaluations = static_cast<long>(*me);
   }
   sched.branch_check = top.Bool("branch_check").value_or(sched.branch_check);
+  sched.min_body_px = top.NonNegative("min_body_px", sched.min_body_px);
   if (const toml::array* rounds = top.Tables("round")) {
     sched.rounds.clear();
     const Round fallback = DefaultSchedule(model).rounds.front();
@@ -226,6 +227,7 @@ std::string FormatSchedule(const Schedule& schedule, const body::BodyModel& mode
   out.insert("fixed", fixed);
   out.insert("max_evaluations", static_cast<std::int64_t>(schedule.max_evaluations));
   out.insert("branch_check", schedule.branch_check);
+  out.insert("min_body_px", schedule.min_body_px);
   toml::array rounds;
   for (const Round& r : schedule.rounds) {
     rounds.push_back(toml::table{{"level", r.level},

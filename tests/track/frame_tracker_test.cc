@@ -8,6 +8,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "body/customise.h"
+
 #include "core/error.h"
 #include "engine/gpu_engine.h"
 #include "synthetic_sequence.h"
@@ -242,7 +244,9 @@ TEST_CASE("frame tracker error paths") {
   }
   SECTION("a pyramid level the images lack") {
     cpu.SetImages(std::make_shared<engine::FrameImages>(seq.views, seq.targets[0], seq.backgrounds, 1));
-    CHECK_THROWS_WITH(TrackFrame(cpu, model, schedule, testing::PerturbedStart(model)),
+    Schedule as_written = schedule;
+    as_written.min_body_px = 0;  // at 64 x 48 the rule would not ask for level 2 at all
+    CHECK_THROWS_WITH(TrackFrame(cpu, model, as_written, testing::PerturbedStart(model)),
                       Catch::Contains("pyramid level 2"));
   }
   SECTION("no images for a frame") {
@@ -346,6 +350,7 @@ double ArmError(bool scan) {
   Schedule schedule = DefaultSchedule(model);
   schedule.stages.resize(3);
   schedule.rounds.resize(1);
+  schedule.min_body_px = 0;  // the scan at 1/4 resolution, where it is needed (the rule would use full resolution here)
   for (Stage& st : schedule.stages) st.dofs.clear(), st.scan.clear();
   schedule.stages[2].dofs = {abduction - 1, abduction};
   if (scan) schedule.stages[2].scan = {model.FindSegment("l_upper_arm")};
@@ -403,6 +408,50 @@ TEST_CASE("the scan's rotation batch finds the other side a narrow joint scan ca
   INFO("abduction error with the rotation batch " << with_rotation << " deg, without " << without << " deg");
   CHECK(std::abs(with_rotation) <= 4.0);
   CHECK(std::abs(without) > 60.0);
+}
+
+TEST_CASE("rounds run only as coarse as keeps the body min_body_px tall") {
+  const body::BodyModel& model = AdultModel();
+  const testing::SyntheticSequence seq = MakeSequence(1, 64, 48);
+  engine::CpuEngine cpu;
+  cpu.SetScene(seq.views, seq.lighting);
+  // The stature over the root's depth, in each view's pixels; the median of the three.
+  std::vector<double> px;
+  const glm::dvec3 root = body::JointCentres(model, seq.truth[0])[0];
+  for (const engine::View& v : seq.views)
+    px.push_back(body::Stature(model) * std::sqrt(v.fx * v.fy) / (v.cam_from_world * root).z);
+  std::sort(px.begin(), px.end());
+  const double height = BodyHeightPx(cpu, model, seq.truth[0]);
+  CHECK(height == Approx(px[1]));
+  CHECK(height > 30);  // about 50 px: too small for 1/2 and 1/4 at the default 32
+  CHECK(height < 64);
+
+  const Schedule given = DefaultSchedule(model);  // levels 2, 1, 0
+  REQUIRE(given.min_body_px == 32.0);
+  auto levels = [](const Schedule& s) {
+    std::vector<int> out;
+    for (const Round& r : s.rounds) out.push_back(r.level);
+    return out;
+  };
+  CHECK(levels(LevelsForBody(given, 200.0)) == std::vector<int>{2, 1, 0});  // 50 px at 1/4
+  CHECK(levels(LevelsForBody(given, 100.0)) == std::vector<int>{1, 1, 0});  // 25 at 1/4, 50 at 1/2
+  CHECK(levels(LevelsForBody(given, 60.0)) == std::vector<int>{0, 0, 0});
+  Schedule off = given;
+  off.min_body_px = 0;
+  CHECK(levels(LevelsForBody(off, 10.0)) == std::vector<int>{2, 1, 0});
+
+  // TrackFrame runs (and records) the lowered levels: images with the full
+  // level alone are enough here.
+  cpu.SetImages(std::make_shared<engine::FrameImages>(seq.views, seq.targets[0], seq.backgrounds, 1));
+  TrackOptions options;
+  options.score.weights.background = true;
+  const FrameResult r = TrackFrame(cpu, model, PaperSchedule(model), testing::PerturbedStart(model), options);
+  REQUIRE_FALSE(r.stages.empty());
+  for (const StageTiming& t : r.stages) CHECK(t.level == 0);
+  Schedule as_written = PaperSchedule(model);
+  as_written.min_body_px = 0;
+  CHECK_THROWS_WITH(TrackFrame(cpu, model, as_written, testing::PerturbedStart(model), options),
+                    Catch::Contains("pyramid level 2"));
 }
 
 TEST_CASE("the first round's joint scan finds an arm the start put 70 degrees off") {

@@ -154,6 +154,7 @@ TEST_CASE("schedule errors name the file and the key") {
   CHECK_THAT(error("[[stage]]\ndofs = [\"root\"]\nstep_deg = 0\n"), Catch::Contains("stage[0].step_deg: must be > 0"));
   CHECK_THAT(error("[[stage]]\ndofs = [\"root\"]\nstep_m = -1\n"), Catch::Contains("stage[0].step_m: must be > 0"));
   CHECK_THAT(error("[[stage]]\nname = \"x\"\n"), Catch::Contains("stage[0].dofs: missing"));
+  CHECK_THAT(error("min_body_px = -1\n"), Catch::Contains("min_body_px: must be >= 0"));
   CHECK_THAT(error("[[stage]]\ndofs = [\"root\"]\nstepdeg = 2\n"), Catch::Contains("stage[0].stepdeg: unknown key"));
   CHECK_THAT(error("[[stage]]\ndofs = [\"root\"]\nscan = [\"pelvis\"]\n"), Catch::Contains("stage[0].scan[0]"));
   CHECK_THAT(error("[[stage]]\ndofs = [\"root\"]\nscan = [\"wing\"]\n"), Catch::Contains("wing"));
@@ -192,6 +193,7 @@ TEST_CASE("FormatSchedule writes what ParseScheduleText reads back") {
   s.rounds[2].step_scale = 0.1;
   s.rounds[1].stages = {"legs", "root \"quoted\""};
   s.branch_check = true;        // not the defaults, so that the round trip shows
+  s.min_body_px = 12.5;
   s.stages[2].scan_rotation = true;
   s.stages[3].aimed = !s.stages[3].aimed;
   const std::string text = FormatSchedule(s, model);
@@ -200,6 +202,7 @@ TEST_CASE("FormatSchedule writes what ParseScheduleText reads back") {
   CHECK(back.free == s.free);
   CHECK(back.max_evaluations == s.max_evaluations);
   CHECK(back.branch_check);
+  CHECK(back.min_body_px == 12.5);
   REQUIRE(back.rounds.size() == s.rounds.size());
   for (std::size_t r = 0; r < s.rounds.size(); ++r) {
     CHECK(back.rounds[r].level == s.rounds[r].level);

@@ -48,8 +48,12 @@ inline std::string ReadFile(const std::string& path) {
 }
 
 // The [track] table of the tests: only the moved DoF free, one round.
+// The rounds' levels as written (min_body_px = 0): at the fixture's 96 x 72
+// the body is too small for any coarse level (Schedule::min_body_px) and
+// every round would run at full resolution; these tests exercise the runs'
+// files and passes, not that rule (tests/track/frame_tracker_test.cc does).
 inline std::string ReducedScheduleToml(const body::BodyModel& model) {
-  std::string text = "[track]\nmax_evaluations = 400\nfixed = [";
+  std::string text = "[track]\nmax_evaluations = 400\nmin_body_px = 0\nfixed = [";
   for (const std::string& n : body::DofNames(model))
     if (std::find(MovedDofs().begin(), MovedDofs().end(), n) == MovedDofs().end()) text += "\"" + n + "\",";
   return text + "]\n[[track.round]]\nlevel = 1\nmethod = \"pattern\"\n"
