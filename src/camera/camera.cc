@@ -179,6 +179,22 @@ std::optional<glm::dvec2> Project(const Camera& camera, const glm::dvec3& x_worl
   return glm::dvec2(camera.fx * xd + camera.cx, camera.fy * yd + camera.cy);
 }
 
+double FieldOfViewRadius(const Camera& camera) {
+  double r = 0.0;
+  for (const glm::dvec2 corner : {glm::dvec2(0, 0), glm::dvec2(camera.width - 1, 0), glm::dvec2(0, camera.height - 1),
+                                  glm::dvec2(camera.width - 1, camera.height - 1)})
+    r = std::max(r, glm::length(NormalisedFromPixel(camera, corner)));
+  return r;
+}
+
+std::optional<glm::dvec2> ProjectSeen(const Camera& camera, const glm::dvec3& x_world) {
+  const glm::dvec3 x = camera.cam_from_world * x_world;
+  if (!(x.z > 0.0)) return std::nullopt;
+  if (camera.HasDistortion() && std::hypot(x.x / x.z, x.y / x.z) > FieldOfViewRadius(camera) * (1.0 + 1e-9))
+    return std::nullopt;
+  return Project(camera, x_world);
+}
+
 std::vector<cv::Point2d> ProjectAll(const Camera& camera, const std::vector<cv::Point3d>& x_world) {
   std::vector<cv::Point2d> out;
   if (x_world.empty()) return out;

@@ -66,6 +66,14 @@ size_t FindCamera(const CameraSet& cameras, const std::string& name, const std::
 // Projects a world point (metres) to distorted pixel coordinates. Returns
 // nullopt for points on or behind the camera plane (z_cam <= 0).
 std::optional<glm::dvec2> Project(const Camera& camera, const glm::dvec3& x_world);
+// Largest undistorted normalised radius |(x/z, y/z)| of the rays the image's
+// four corner pixels record: the lens's field of view. The distortion model
+// holds inside it only; beyond it a strong lens's polynomial can fold back
+// and Project() puts a point the camera cannot see inside the image.
+double FieldOfViewRadius(const Camera& camera);
+// Project(), but nullopt also for a point outside the field of view
+// (normalised radius above FieldOfViewRadius by more than 1e-9 relative).
+std::optional<glm::dvec2> ProjectSeen(const Camera& camera, const glm::dvec3& x_world);
 // Projects many points with cv::projectPoints; points behind the camera are
 // projected too (the caller checks depth where it matters).
 std::vector<cv::Point2d> ProjectAll(const Camera& camera, const std::vector<cv::Point3d>& x_world);

@@ -61,7 +61,7 @@ SceneCamera ParseCamera(const Fields& f) {
   if (const std::optional<std::vector<double>> pp = f.Numbers("principal_point")) {
     if (pp->size() != 2) f.Fail("principal_point", "expected [cx, cy] in pixels");
     if ((*pp)[0] < -0.5 || (*pp)[0] > c.width - 0.5 || (*pp)[1] < -0.5 || (*pp)[1] > c.height - 0.5)
-      f.Fail("principal_point", "must lie inside the image (pixel centres from (0, 0) to (width - 1, height - 1))");
+      f.Fail("principal_point", "must lie inside the image: [-0.5, width - 0.5] x [-0.5, height - 0.5] pixels");
     c.principal_point = glm::dvec2((*pp)[0], (*pp)[1]);
   }
   c.roll_deg = f.Number("roll").value_or(0.0);

@@ -44,7 +44,7 @@ void WriteDigitised(const std::string& path, const camera::Camera& cam, const st
   std::vector<camera::ImagePoint> points;
   for (std::size_t i = 0; i < names.size(); ++i) {
     const double du = noise_px * noise(rng), dv = noise_px * noise(rng);  // drawn for every point: stable seeds
-    const std::optional<glm::dvec2> uv = camera::Project(cam, centres[i]);
+    const std::optional<glm::dvec2> uv = camera::ProjectSeen(cam, centres[i]);
     if (!uv) continue;
     const cv::Point2d p(uv->x + du, uv->y + dv);
     if (p.x < -0.5 || p.y < -0.5 || p.x > cam.width - 0.5 || p.y > cam.height - 0.5) continue;
@@ -107,7 +107,7 @@ SynthResult WriteSynthSequence(const Scene& scene, const body::BodyModel& model,
   for (std::size_t i = 0; i < cameras.size(); ++i) {
     const camera::Camera& cam = cameras[i];
     const bool sees_one = std::any_of(first.begin(), first.end(), [&](const glm::dvec3& x) {
-      const std::optional<glm::dvec2> uv = camera::Project(cam, x);
+      const std::optional<glm::dvec2> uv = camera::ProjectSeen(cam, x);
       return uv && uv->x >= -0.5 && uv->y >= -0.5 && uv->x <= cam.width - 0.5 && uv->y <= cam.height - 0.5;
     });
     if (!sees_one)

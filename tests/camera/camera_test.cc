@@ -104,6 +104,33 @@ TEST_CASE("The normalised-coordinate map holds the ray each distorted pixel reco
   CHECK(one.y == Approx(map.at<cv::Vec2d>(0, 0)[1]).margin(1e-12));
 }
 
+TEST_CASE("ProjectSeen refuses a point beyond the lens's field of view that Project folds into the image") {
+  Camera c = Distorted();
+  c.width = 480;
+  c.height = 270;
+  c.fx = c.fy = 500.0;
+  c.cx = 239.5;
+  c.cy = 134.5;
+  c.distortion = {-0.3, 0.0, 0.0, 0.0, 0.0};  // r (1 - 0.3 r^2) folds at r = 1.05
+  const double fov = FieldOfViewRadius(c);
+  CHECK(fov == Approx(0.621).margin(0.002));  // the corners' rays: r (1 - 0.3 r^2) = 0.55, their pinhole radius
+  auto world = [&](double x, double y) {  // camera-frame point at depth 1, in world coordinates
+    return glm::transpose(c.cam_from_world.rotation) * (glm::dvec3(x, y, 1.0) - c.cam_from_world.translation);
+  };
+  // 58 degrees off the axis: distorted radius 1.6 (1 - 0.3 x 2.56) = 0.37, inside the image.
+  const auto folded = Project(c, world(1.6, 0.0));
+  REQUIRE(folded.has_value());
+  CHECK(folded->x > 0);
+  CHECK(folded->x < c.width - 1);
+  CHECK_FALSE(ProjectSeen(c, world(1.6, 0.0)).has_value());
+  // Inside the field of view both agree; a pinhole sees every point in front.
+  const auto seen = ProjectSeen(c, world(0.3, 0.1));
+  REQUIRE(seen.has_value());
+  CHECK(*seen == *Project(c, world(0.3, 0.1)));
+  c.distortion = {};
+  CHECK(ProjectSeen(c, world(1.6, 0.0)).has_value());
+}
+
 TEST_CASE("Validate rejects nonsense cameras with the field named") {
   Camera c = Distorted();
   REQUIRE_NOTHROW(Validate(c, "f.toml"));

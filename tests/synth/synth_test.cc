@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include "body/kinematics.h"
+#include "camera/camera.h"
 #include "camera/points_csv.h"
 #include "common/temp_dir.h"
 #include "core/error.h"
@@ -114,6 +115,24 @@ TEST_CASE("writer errors") {
   CHECK_THROWS_WITH(WriteSynthSequence(away, testing::Adult(), motion, options),
                     away.file + ": camera[1] (" + away.cameras[1].name +
                         "): sees none of the body's joint centres in the first frame (motion row 0): aim it at the body");
+  CHECK_FALSE(std::filesystem::exists(options.out_dir));
+  // The same through a strong barrel lens aimed 62 degrees beside the body:
+  // the lens's polynomial folds back out there and would put joints inside
+  // the image (camera::Project), which the lens does not see (ProjectSeen).
+  Scene folded = testing::PaperScene(0.125);
+  folded.cameras[2].position.y += 16.5;
+  folded.cameras[2].look_at.y += 16.5;
+  folded.cameras[2].distortion = {-0.25, 0.2, -0.001, 0.0012, -0.05};
+  const camera::Camera lens = SceneCameras(folded)[2];
+  int folded_in = 0;
+  for (const glm::dvec3& x : body::JointCentres(testing::Adult(), motion.poses[0])) {
+    const auto uv = camera::Project(lens, x);
+    folded_in += uv && uv->x >= 0 && uv->y >= 0 && uv->x <= lens.width - 1 && uv->y <= lens.height - 1 ? 1 : 0;
+    CHECK_FALSE(camera::ProjectSeen(lens, x).has_value());
+  }
+  CHECK(folded_in > 0);
+  CHECK_THROWS_WITH(WriteSynthSequence(folded, testing::Adult(), motion, options),
+                    Catch::Matchers::Contains("camera[2] (top): sees none of the body's joint centres"));
   CHECK_FALSE(std::filesystem::exists(options.out_dir));
   // A folder holding a track's results.
   std::filesystem::create_directories(options.out_dir);
