@@ -269,7 +269,7 @@ cv::Mat UndistortImage(const Camera& camera, const cv::Mat& image) {
   }
   const UndistortionMaps maps = MakeUndistortionMaps(camera);
   cv::Mat out;
-  cv::remap(image, out, maps.map_x, maps.map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  cv::remap(image, out, maps.map_x, maps.map_y, kUndistortInterpolation, cv::BORDER_CONSTANT);
   return out;
 }
 

@@ -20,6 +20,7 @@
 
 #include <glm/glm.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/rigid3.h"
 
@@ -101,6 +102,11 @@ Camera UndistortedPinhole(const Camera& camera);
 
 // Maps for cv::remap turning a distorted image of `camera` into the image of
 // UndistortedPinhole(camera). map_x / map_y: CV_32FC1, height x width.
+// The images are resampled with kUndistortInterpolation (bicubic): it keeps
+// edges sharper than bilinear, which the tracker's score sees (the truth of
+// the lenses demo scores lower in all 11 frames than through a bilinear
+// undistortion; Lanczos in between; docs/track.md, session 22).
+inline constexpr int kUndistortInterpolation = cv::INTER_CUBIC;
 struct UndistortionMaps {
   cv::Mat map_x;
   cv::Mat map_y;

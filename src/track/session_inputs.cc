@@ -129,7 +129,7 @@ SessionInputs::SessionInputs(const Session& s) {
       throw InputError(s.cameras[i].background, "background",
                        "size " + io::SizeText(bg.size()) + " differs from the images' " +
                            io::SizeText(sources_[i]->size()));
-    if (!map_x_[i].empty()) cv::remap(bg.clone(), bg, map_x_[i], map_y_[i], cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    if (!map_x_[i].empty()) cv::remap(bg.clone(), bg, map_x_[i], map_y_[i], camera::kUndistortInterpolation, cv::BORDER_CONSTANT);
     backgrounds_.push_back(bg);
   }
   if (backgrounds_.size() != s.cameras.size()) backgrounds_.clear();  // partial: not used (score.background checks)
@@ -145,7 +145,7 @@ std::vector<cv::Mat> SessionInputs::ReadFrame(int k) {
     cv::Mat image = sources_[i]->Read(k);
     if (!map_x_[i].empty()) {
       cv::Mat undistorted;
-      cv::remap(image, undistorted, map_x_[i], map_y_[i], cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+      cv::remap(image, undistorted, map_x_[i], map_y_[i], camera::kUndistortInterpolation, cv::BORDER_CONSTANT);
       image = undistorted;
     }
     out.push_back(image);

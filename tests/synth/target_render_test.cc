@@ -88,7 +88,7 @@ TEST_CASE("through a lens with distortion the renderer draws the image that undi
   const int moved = cv::countNonZero(lens_mask != pin_mask);
   INFO(body << " body pixels; " << moved << " differ in the distorted image's mask");
   CHECK(moved > body / 20);
-  // ... but undistorted as the tracker does (bilinear remap), it is, up to
+  // ... but undistorted as the tracker does (camera::UndistortImage), it is, up to
   // the interpolation: a pixel of it mixes the scene within about 2 px of
   // where the pinhole's pixel looks, so it differs from the pinhole's by no
   // more than the pinhole image's range over the 5 x 5 pixels around it.
