@@ -20,7 +20,7 @@
 //                                            # a joint name means its 3 DoF
 //   max_evaluations = 20000                  # per stage per round
 //   branch_check = true   # after the rounds, each limb tried on the other side of its angle sequence (below)
-//   min_body_px = 32      # coarsest level's floor: the body's stature in pixels (Schedule::min_body_px)
+//   min_body_px = 48      # coarsest level's floor: the body's stature in pixels (Schedule::min_body_px)
 //   [[round]]
 //   level = 2             # pyramid level 0 (full), 1 (1/2), 2 (1/4)
 //   step_scale = 1.0      # multiplies every stage's steps
@@ -131,14 +131,14 @@ struct Schedule {
   bool branch_check = false;
   // A round's pyramid level is only as coarse as keeps the body's stature at
   // least this many pixels tall there (track/frame_tracker.h BodyHeightPx,
-  // the median over the views at the frame's start): a body 32 px tall has
+  // the median over the views at the frame's start): a body 40 px tall has
   // forearms and shanks little more than a pixel wide, where a round's scans
   // and steps follow the noise, so such rounds run at the next finer level
   // that keeps it (at worst full resolution). 0: the levels as given. The
-  // default leaves the demo's 768 x 576 views (the body 58 px tall at 1/4)
-  // as they were and moves its half-size previews' first round (29 px at
+  // default leaves the demo's 768 x 576 views (the body 79 px tall at 1/4)
+  // as they were and moves its half-size previews' first round (40 px at
   // 1/4) to 1/2 (docs/track.md, session 22).
-  double min_body_px = 32.0;
+  double min_body_px = 48.0;
 
   // Bitmask (bit = segment id) of the segments stage `k` renders in round
   // `round` (see Round::whole_body); round >= rounds.size(): all of them.

@@ -423,19 +423,19 @@ TEST_CASE("rounds run only as coarse as keeps the body min_body_px tall") {
   std::sort(px.begin(), px.end());
   const double height = BodyHeightPx(cpu, model, seq.truth[0]);
   CHECK(height == Approx(px[1]));
-  CHECK(height > 30);  // about 50 px: too small for 1/2 and 1/4 at the default 32
-  CHECK(height < 64);
+  CHECK(height > 30);  // about 39 px: too small for 1/2 and 1/4 at the default 48
+  CHECK(height < 96);
 
   const Schedule given = DefaultSchedule(model);  // levels 2, 1, 0
-  REQUIRE(given.min_body_px == 32.0);
+  REQUIRE(given.min_body_px == 48.0);
   auto levels = [](const Schedule& s) {
     std::vector<int> out;
     for (const Round& r : s.rounds) out.push_back(r.level);
     return out;
   };
   CHECK(levels(LevelsForBody(given, 200.0)) == std::vector<int>{2, 1, 0});  // 50 px at 1/4
-  CHECK(levels(LevelsForBody(given, 100.0)) == std::vector<int>{1, 1, 0});  // 25 at 1/4, 50 at 1/2
-  CHECK(levels(LevelsForBody(given, 60.0)) == std::vector<int>{0, 0, 0});
+  CHECK(levels(LevelsForBody(given, 120.0)) == std::vector<int>{1, 1, 0});  // 30 at 1/4, 60 at 1/2
+  CHECK(levels(LevelsForBody(given, 90.0)) == std::vector<int>{0, 0, 0});   // 45 at 1/2
   Schedule off = given;
   off.min_body_px = 0;
   CHECK(levels(LevelsForBody(off, 10.0)) == std::vector<int>{2, 1, 0});
