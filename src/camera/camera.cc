@@ -32,13 +32,15 @@ bool Camera::HasDistortion() const {
   return false;
 }
 
+std::array<glm::dvec2, 4> CornerPixels(const Camera& c) {
+  return {glm::dvec2(0, 0), glm::dvec2(c.width - 1, 0), glm::dvec2(0, c.height - 1),
+          glm::dvec2(c.width - 1, c.height - 1)};
+}
+
 bool DistortionMonotonic(const Camera& c) {
   double r_max = 0.0;
-  for (double u : {0.0, c.width - 1.0}) {
-    for (double v : {0.0, c.height - 1.0}) {
-      r_max = std::max(r_max, std::hypot((u - c.cx) / c.fx, (v - c.cy) / c.fy));
-    }
-  }
+  for (const glm::dvec2& p : CornerPixels(c))
+    r_max = std::max(r_max, std::hypot((p.x - c.cx) / c.fx, (p.y - c.cy) / c.fy));
   const double k1 = c.distortion[0], k2 = c.distortion[1], k3 = c.distortion[4];
   for (int i = 0; i <= 200; ++i) {
     const double r2 = std::pow(r_max * i / 200.0, 2);
@@ -181,8 +183,7 @@ std::optional<glm::dvec2> Project(const Camera& camera, const glm::dvec3& x_worl
 
 double FieldOfViewRadius(const Camera& camera) {
   double r = 0.0;
-  for (const glm::dvec2 corner : {glm::dvec2(0, 0), glm::dvec2(camera.width - 1, 0), glm::dvec2(0, camera.height - 1),
-                                  glm::dvec2(camera.width - 1, camera.height - 1)})
+  for (const glm::dvec2& corner : CornerPixels(camera))
     r = std::max(r, glm::length(NormalisedFromPixel(camera, corner)));
   return r;
 }

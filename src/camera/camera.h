@@ -41,6 +41,10 @@ struct Camera {
   bool HasDistortion() const;
 };
 
+// Centres of the image's four corner pixels: (0, 0), (w - 1, 0), (0, h - 1),
+// (w - 1, h - 1).
+std::array<glm::dvec2, 4> CornerPixels(const Camera& camera);
+
 // True when the radial distortion r -> r (1 + k1 r^2 + k2 r^4 + k3 r^6) is
 // increasing out to the farthest image corner, i.e. the model does not fold
 // the image back on itself (a symptom of an over-fitted calibration).

@@ -74,8 +74,7 @@ SceneCamera ParseCamera(const Fields& f) {
       f.Fail("distortion", "folds the image back on itself before its corners (radial distortion not increasing)");
     // The renderer casts each pixel's ray (its undistortion): a barrel lens's
     // corners look further out than the pinhole's, so check they invert.
-    for (const glm::dvec2 corner : {glm::dvec2(0, 0), glm::dvec2(c.width - 1, 0), glm::dvec2(0, c.height - 1),
-                                    glm::dvec2(c.width - 1, c.height - 1)}) {
+    for (const glm::dvec2& corner : camera::CornerPixels(cam)) {
       const glm::dvec2 n = camera::NormalisedFromPixel(cam, corner);
       const glm::dvec3 x = cam.Centre() + glm::transpose(cam.cam_from_world.rotation) * glm::dvec3(n, 1.0);
       const std::optional<glm::dvec2> back = camera::Project(cam, x);
