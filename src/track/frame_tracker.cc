@@ -235,7 +235,7 @@ FrameResult TrackFrame(engine::Engine& engine, const body::BodyModel& model, con
           result.pose = ScanJoint(objective, model, problem, result.pose, seg, stage, extra_evaluations, extra_calls);
       const SearchResult sr =
           round.method == Method::kPattern
-              ? PatternSearch(objective, problem, result.pose, PatternOptions{stage.pairs, round.min_step_scale, round.shrink})
+              ? PatternSearch(objective, problem, result.pose, PatternOptions{stage.pairs, round.min_step_scale, round.shrink, round.pattern_moves})
               : SingleVariableSearch(objective, problem, result.pose, SingleOptions{stage.isolated, stage.aimed});
       result.pose = sr.pose;
       result.stages.push_back(StageTiming{stage.name, static_cast<int>(r), round.level,

@@ -111,6 +111,17 @@ void CheckProblem(const SearchProblem& problem, const body::Pose& start, const b
   }
 }
 
+// `to` moved on by its step from `from` (2 to - from), each DoF clamped into its limits.
+body::Pose Extended(const body::Pose& to, const body::Pose& from, const SearchProblem& problem,
+                    const std::vector<body::Limits>& limits) {
+  body::Pose out = to;
+  for (int d : problem.dofs) {
+    const std::size_t k = static_cast<std::size_t>(d);
+    out.dof[k] = limits[k].Clamp(2 * to.dof[k] - from.dof[k]);
+  }
+  return out;
+}
+
 }  // namespace
 
 SearchResult PatternSearch(Objective& objective, const SearchProblem& problem, const body::Pose& start,
@@ -172,9 +183,9 @@ SearchResult PatternSearch(Objective& objective, const SearchProblem& problem, c
       scale *= options.shrink;
       continue;
     }
-    if (options.accelerate) {
+    if (options.pattern_moves || options.accelerate) {
       // The sum of every improving single move (the better sign per DoF),
-      // and the repeat of the move just made.
+      // and the repeat of the move just made (the pattern move).
       std::vector<double> gain(n, 0.0), step(n, 0.0);
       for (std::size_t c = first; c < cands.size(); ++c) {
         const auto [i, si] = single[c];
@@ -185,10 +196,38 @@ SearchResult PatternSearch(Objective& objective, const SearchProblem& problem, c
       int improving = 0;
       for (std::size_t i = 0; i < n; ++i)
         if (step[i] != 0.0) combined = moved(combined, i, step[i]), ++improving;
-      body::Pose repeat = cands[best];
-      for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t d = static_cast<std::size_t>(problem.dofs[i]);
-        repeat.dof[d] = limits[d].Clamp(2 * cands[best].dof[d] - result.pose.dof[d]);
+      body::Pose repeat = Extended(cands[best], result.pose, problem, limits);
+      if (options.pattern_moves) {
+        // Hooke-Jeeves pattern moves, scored at once instead of riding along
+        // in the next pattern batch: the repeat and the sum in one small
+        // batch, then, while the best point improves, its step repeated.
+        body::Pose from = result.pose;  // the point the current best stepped from
+        body::Pose at = std::move(cands[best]);
+        std::vector<body::Pose> tries = {std::move(repeat)};
+        if (improving > 1) tries.push_back(std::move(combined));
+        bool first_try = true;
+        while (result.evaluations < problem.max_evaluations) {
+          std::vector<body::Pose> fresh;
+          std::vector<bool> from_centre;  // the try is the sum, a step from the centre
+          for (std::size_t k = 0; k < tries.size(); ++k)
+            if (tries[k].dof != at.dof && tries[k].dof != from.dof) {
+              fresh.push_back(std::move(tries[k]));
+              from_centre.push_back(first_try && k == 1);
+            }
+          if (fresh.empty()) break;
+          const std::vector<double> s2 = Score(objective, problem, fresh, result);
+          std::size_t b = fresh.size();
+          for (std::size_t k = 0; k < fresh.size(); ++k)
+            if (s2[k] < best_score) best_score = s2[k], b = k;
+          if (b == fresh.size()) break;
+          from = from_centre[b] ? result.pose : at;
+          at = std::move(fresh[b]);
+          first_try = false;
+          tries = {Extended(at, from, problem, limits)};
+        }
+        result.pose = std::move(at);
+        result.score = best_score;
+        continue;
       }
       extra.push_back(std::move(repeat));
       if (improving > 1) extra.push_back(std::move(combined));

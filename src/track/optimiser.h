@@ -123,8 +123,17 @@ struct PatternOptions {
   bool pairs = false;           // add the 4 diagonal moves of every DoF pair
   double min_step_scale = 0.25; // stop when the step falls below this x the start step
   double shrink = 0.5;          // step factor when no candidate improves
-  // After a move, the next batch also holds the move repeated and the sum of
-  // every improving single move (cheap help along correlated valleys).
+  // After a move, the move repeated from the new point and the sum of every
+  // improving single move are scored at once (one small batch); the best of
+  // them that improves is taken and its step repeated while it improves
+  // (Hooke-Jeeves pattern moves), before the next pattern batch. A long
+  // winning step then costs one-candidate batches instead of a pattern batch
+  // per step (run-loop benchmark: 19 % fewer evaluations; off by default:
+  // docs/track.md, session 23).
+  bool pattern_moves = false;
+  // Without pattern_moves: the next batch also holds the move repeated and
+  // the sum of every improving single move (cheap help along correlated
+  // valleys).
   bool accelerate = true;
 };
 

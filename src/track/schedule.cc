@@ -29,7 +29,7 @@ std::vector<int> FreeOnly(const std::vector<int>& dofs, const std::vector<bool>&
 
 Round ParseRound(const Fields& f, const Round& fallback) {
   Round r = fallback;
-  f.CheckKeys({"level", "step_scale", "method", "min_step_scale", "shrink", "whole_body", "stages"});
+  f.CheckKeys({"level", "step_scale", "method", "min_step_scale", "shrink", "pattern_moves", "whole_body", "stages"});
   if (const auto stages = f.Strings("stages")) r.stages = *stages;
   r.whole_body = f.Bool("whole_body").value_or(r.whole_body);
   if (const auto level = f.Number("level")) {
@@ -46,6 +46,7 @@ Round ParseRound(const Fields& f, const Round& fallback) {
   if (r.min_step_scale > 1) f.Fail("min_step_scale", "must be in (0, 1]");
   r.shrink = f.Positive("shrink", r.shrink);
   if (r.shrink >= 1) f.Fail("shrink", "must be in (0, 1)");
+  r.pattern_moves = f.Bool("pattern_moves").value_or(r.pattern_moves);
   return r;
 }
 
@@ -166,8 +167,8 @@ Schedule DefaultSchedule(const body::BodyModel& model) {
     }
     sched.stages.push_back(std::move(st));
   }
-  sched.rounds = {Round{2, 1.0, Method::kPattern, 0.25, 0.5, false}, Round{1, 0.5, Method::kPattern, 0.25, 0.5, false},
-                  Round{0, 0.25, Method::kSingle, 0.25, 0.5, false}};
+  sched.rounds = {Round{2, 1.0, Method::kPattern, 0.25, 0.5, false, false}, Round{1, 0.5, Method::kPattern, 0.25, 0.5, false, false},
+                  Round{0, 0.25, Method::kSingle, 0.25, 0.5, false, false}};
   return sched;
 }
 
@@ -235,6 +236,7 @@ std::string FormatSchedule(const Schedule& schedule, const body::BodyModel& mode
                                  {"method", r.method == Method::kPattern ? "pattern" : "single"},
                                  {"min_step_scale", r.min_step_scale},
                                  {"shrink", r.shrink},
+                                 {"pattern_moves", r.pattern_moves},
                                  {"whole_body", r.whole_body}});
     if (!r.stages.empty()) {
       toml::array names;

@@ -27,6 +27,7 @@
 //   method = "pattern"    # "pattern" (multi-parameter) or "single"
 //   min_step_scale = 0.25 # stop when the step falls below this x the start step
 //   shrink = 0.5          # step factor when no candidate improves
+//   pattern_moves = true  # after each move, the step repeated while it improves (PatternOptions; default false)
 //   whole_body = true     # every stage renders every segment (see below)
 //   stages = ["body"]     # names of the stages this round runs, in schedule
 //                         # order (default: all of them)
@@ -104,6 +105,7 @@ struct Round {
   Method method = Method::kPattern;
   double min_step_scale = 0.25;  // pattern: stop below this fraction of the start step (0 < . <= 1)
   double shrink = 0.5;         // pattern: step factor when nothing improves (0 < . < 1)
+  bool pattern_moves = false;  // pattern: Hooke-Jeeves pattern moves after each move (PatternOptions; off by default)
   // false: stage k renders the segments of stages 0..k; true: every stage
   // renders every scheduled segment (they have all been fitted once).
   bool whole_body = false;

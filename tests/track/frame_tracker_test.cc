@@ -230,6 +230,21 @@ TEST_CASE("one engine call per pattern: evaluations and calls are counted as the
   CHECK(r.stages[0].evaluations >= 72 * r.stages[0].score_calls);
   CHECK(r.stages[0].evaluations <= 75 * r.stages[0].score_calls);
   CHECK(r.score_calls == r.stages[0].score_calls + 2);  // + the frame score before and after the round
+
+  SECTION("with pattern moves the engine still sees exactly what is counted") {
+    // The moves after each move are batches of one or two poses, so there
+    // are fewer than 72 candidates per call on average.
+    schedule.rounds[0].pattern_moves = true;
+    options.score.incremental = false;
+    CountingEngine moves_engine;
+    moves_engine.SetScene(seq.views, seq.lighting);
+    moves_engine.SetImages(seq.Images(0));
+    const FrameResult rm = TrackFrame(moves_engine, model, schedule, testing::PerturbedStart(model), options);
+    CHECK(moves_engine.calls == rm.score_calls);
+    CHECK(moves_engine.candidates == rm.evaluations);
+    REQUIRE(rm.stages.size() == 1);
+    CHECK(rm.stages[0].evaluations < 72 * rm.stages[0].score_calls);
+  }
 }
 
 TEST_CASE("frame tracker error paths") {
@@ -377,7 +392,7 @@ double OtherSideError(const std::function<void(Schedule&)>& setup) {
   start.dof[static_cast<std::size_t>(flexion + 2)] = 90.0;
   Schedule schedule = DefaultSchedule(model);
   schedule.stages.resize(3);
-  schedule.rounds = {Round{0, 0.25, Method::kSingle, 0.25, 0.5, false}};
+  schedule.rounds = {Round{0, 0.25, Method::kSingle, 0.25, 0.5, true, false}};
   for (Stage& st : schedule.stages) st.dofs.clear(), st.scan.clear();
   const int elbow = body::FindDof(model, "r_elbow_flexion");
   schedule.stages[2].dofs = {flexion, flexion + 1, flexion + 2, elbow, elbow + 1, elbow + 2};

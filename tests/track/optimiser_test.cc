@@ -43,6 +43,7 @@ TEST_CASE("pattern search: one batch per pattern, converges to the step it stops
   const SearchProblem problem = Problem(dofs, 8.0);
   PatternOptions options;
   options.min_step_scale = 1.0 / 16;
+  // pattern_moves off (the default): the extra candidates ride along in the next batch
   const SearchResult r = PatternSearch(q, problem, body::ZeroPose(model), options);
   // The last step tried is 8/16 = 0.5 deg: every DoF within half a step of the centre.
   CHECK(std::abs(r.pose.dof[static_cast<std::size_t>(dofs[0])] - 10.3) <= 0.25 + 1e-9);
@@ -74,6 +75,39 @@ TEST_CASE("pattern search: one batch per pattern, converges to the step it stops
     CHECK(rb.evaluations >= 20);
     CHECK(rb.evaluations < 20 + 8);
   }
+}
+
+TEST_CASE("pattern search with pattern moves: a long step costs one-candidate batches") {
+  const body::BodyModel& model = AdultModel();
+  const std::vector<int> one = {Dof("root_somersault")};
+  Quadratic q(model, one, {40.0}, {1.0});
+  PatternOptions options;
+  options.pattern_moves = true;
+  const SearchResult r = PatternSearch(q, Problem(one, 8.0), body::ZeroPose(model), options);
+  // [0, +-8] -> 8; then the step repeated while it improves: 16, 24, 32, 40,
+  // 48 (worse); then +-8, +-4, +-2 around 40 find nothing and the step falls
+  // below a quarter.
+  CHECK(r.pose.dof[static_cast<std::size_t>(one[0])] == 40.0);
+  CHECK(q.batch_sizes == std::vector<std::size_t>{3, 1, 1, 1, 1, 1, 2, 2, 2});
+  CHECK(r.evaluations == 14);
+
+  // The same bowl as the test above: the same end point within half the last
+  // step, in fewer evaluations than with the moves carried into the next batch.
+  const std::vector<int> dofs = {Dof("root_somersault"), Dof("root_twist"), Dof("l_shoulder_abduction")};
+  const SearchProblem problem = Problem(dofs, 8.0);
+  options.min_step_scale = 1.0 / 16;
+  Quadratic with(model, dofs, {10.3, -7.1, 42.6}, {1.0, 2.0, 0.5});
+  const SearchResult rw = PatternSearch(with, problem, body::ZeroPose(model), options);
+  options.pattern_moves = false;
+  Quadratic without(model, dofs, {10.3, -7.1, 42.6}, {1.0, 2.0, 0.5});
+  const SearchResult ro = PatternSearch(without, problem, body::ZeroPose(model), options);
+  const std::vector<double> centre = {10.3, -7.1, 42.6};
+  for (std::size_t i = 0; i < dofs.size(); ++i)
+    CHECK(std::abs(rw.pose.dof[static_cast<std::size_t>(dofs[i])] - centre[i]) <= 0.25 + 1e-9);
+  CHECK(rw.evaluations < ro.evaluations);
+  for (std::size_t b = 1; b < with.batch_sizes.size(); ++b)  // a pattern (+-step on 3 DoF) or the moves
+    CHECK((with.batch_sizes[b] == 6 || with.batch_sizes[b] <= 2));
+  CHECK_FALSE(with.out_of_limits);
 }
 
 TEST_CASE("single-variable search with the parabola finds a quadratic's minimum") {

@@ -47,6 +47,8 @@ TEST_CASE("default schedule: root on the torso first, then outwards, every DoF o
   CHECK(s.rounds[1].step_scale < s.rounds[0].step_scale);
   CHECK(s.rounds[2].step_scale < s.rounds[1].step_scale);
   CHECK(s.rounds[2].method == Method::kSingle);
+  CHECK_FALSE(s.rounds[0].pattern_moves);
+  CHECK_FALSE(s.rounds[1].pattern_moves);
   CHECK(std::all_of(s.free.begin(), s.free.end(), [](bool f) { return f; }));
 }
 
@@ -65,6 +67,7 @@ whole_body = true
 level = 0
 min_step_scale = 0.125
 shrink = 0.25
+pattern_moves = true
 stages = ["torso"]
 [[stage]]
 name = "torso"
@@ -94,6 +97,8 @@ scan_range_deg = 45
   CHECK(s.rounds[1].method == Method::kPattern);
   CHECK(s.rounds[1].min_step_scale == 0.125);
   CHECK(s.rounds[1].shrink == 0.25);
+  CHECK(s.rounds[1].pattern_moves);
+  CHECK_FALSE(s.rounds[0].pattern_moves);
   // No list: every stage runs; a list: only the stages it names.
   CHECK(s.rounds[0].stages.empty());
   CHECK(s.rounds[0].Runs("torso"));
@@ -165,6 +170,7 @@ TEST_CASE("schedule errors name the file and the key") {
   CHECK_THAT(error("[[round]]\nlevel = 3\n"), Catch::Contains("round[0].level: must be 0, 1 or 2"));
   CHECK_THAT(error("[[round]]\nmethod = \"simplex\"\n"), Catch::Contains("round[0].method"));
   CHECK_THAT(error("[[round]]\nshrink = 1.5\n"), Catch::Contains("round[0].shrink"));
+  CHECK_THAT(error("[[round]]\npattern_moves = 1\n"), Catch::Contains("round[0].pattern_moves"));
   CHECK_THAT(error("[[round]]\nmin_step_scale = 0\n"), Catch::Contains("round[0].min_step_scale"));
   CHECK_THAT(error("[[round]]\nstages = [\"root\", \"lgs\"]\n"),
              Catch::Contains("round[0].stages[1]: unknown stage 'lgs'"));
@@ -194,6 +200,7 @@ TEST_CASE("FormatSchedule writes what ParseScheduleText reads back") {
   s.rounds[1].stages = {"legs", "root \"quoted\""};
   s.branch_check = true;        // not the defaults, so that the round trip shows
   s.min_body_px = 12.5;
+  s.rounds[1].pattern_moves = true;
   s.stages[2].scan_rotation = true;
   s.stages[3].aimed = !s.stages[3].aimed;
   const std::string text = FormatSchedule(s, model);
@@ -210,6 +217,7 @@ TEST_CASE("FormatSchedule writes what ParseScheduleText reads back") {
     CHECK(back.rounds[r].method == s.rounds[r].method);
     CHECK(back.rounds[r].min_step_scale == s.rounds[r].min_step_scale);
     CHECK(back.rounds[r].shrink == s.rounds[r].shrink);
+    CHECK(back.rounds[r].pattern_moves == s.rounds[r].pattern_moves);
     CHECK(back.rounds[r].whole_body == s.rounds[r].whole_body);
     CHECK(back.rounds[r].stages == s.rounds[r].stages);
   }
