@@ -129,7 +129,7 @@ struct PatternOptions {
   // (Hooke-Jeeves pattern moves), before the next pattern batch. A long
   // winning step then costs one-candidate batches instead of a pattern batch
   // per step (run-loop benchmark: 19 % fewer evaluations; off by default:
-  // docs/track.md, session 23).
+  // the forward passes scored no better, docs/track.md, sessions 23-24).
   bool pattern_moves = false;
   // Without pattern_moves: the next batch also holds the move repeated and
   // the sum of every improving single move (cheap help along correlated
